@@ -1,0 +1,169 @@
+"""Accelerations of the perturbed restricted two-body problem (numba kernels).
+
+    r'' = -mu r / r^3 + a_J2 + a_drag + a_thrust        [m/s^2]
+
+Kernels work on plain float64 arrays; `ForceModel` in `propagator.py` packs
+its settings into the parameter vector `params` (indices `P_*` below):
+
+- two-body: -mu r / |r|^3 (lecture Sec. 2, eq. R2B);
+- J2 (Vallado Eq. 8-30; Curtis Eq. 12.30), with f = 3/2 J2 mu R^2 / r^5:
+  a = f (x (5 z^2/r^2 - 1), y (5 z^2/r^2 - 1), z (5 z^2/r^2 - 3));
+- drag (lecture Sec. 8; Vallado Eq. 8-29): -1/2 rho(h) B |v_rel| v_rel with
+  B = C_D A / m [m^2/kg] and v_rel = v - omega_E x r (omega_E = 0 when the
+  atmosphere does not rotate, the lecture's v_rel ~ v);
+- thrust: a constant acceleration [m/s^2], in ECI or in RTN (R = r/|r|,
+  N = h/|h|, T = N x R), the RTN direction following the orbit within a step.
+
+`j2 = 0` or `ballistic_coefficient = 0` skip their terms.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+from numpy.typing import NDArray
+
+from .atmosphere import density_kernel
+
+P_MU = 0
+"""params[P_MU]: gravitational parameter [m^3/s^2]"""
+P_RE = 1
+"""params[P_RE]: body radius for J2 and altitude [m]"""
+P_J2 = 2
+"""params[P_J2]: J2 [-]"""
+P_BC = 3
+"""params[P_BC]: ballistic coefficient C_D A / m [m^2/kg]"""
+P_OMEGA = 4
+"""params[P_OMEGA]: atmosphere rotation rate about z [rad/s] (0: non-rotating)"""
+N_PARAMS = 5
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def acceleration(
+    x: float,
+    y: float,
+    z: float,
+    vx: float,
+    vy: float,
+    vz: float,
+    params: NDArray[np.float64],
+    table: NDArray[np.float64],
+    rho_scale: float,
+    t0: float,
+    t1: float,
+    t2: float,
+    thrust_rtn: bool,
+) -> tuple[float, float, float]:
+    """Acceleration (ax, ay, az) [m/s^2] at ECI position (x, y, z) [m], velocity (vx, vy, vz) [m/s].
+
+    `table` is an atmosphere layer table (rows h0 [m], rho0 [kg/m^3], H [m]),
+    `rho_scale` its density factor [-], (t0, t1, t2) the thrust acceleration
+    [m/s^2] in ECI, or in RTN when `thrust_rtn`. Scalars in and out: the
+    integrators keep the state in registers.
+    """
+    r2 = x * x + y * y + z * z
+    r = math.sqrt(r2)
+    inv_r = 1.0 / r  # one division: a step's evaluations form a serial chain, so latency counts
+    inv_r2 = inv_r * inv_r
+    k = -params[P_MU] * inv_r2 * inv_r
+    ax, ay, az = k * x, k * y, k * z
+
+    j2 = params[P_J2]
+    re = params[P_RE]
+    if j2 != 0.0:
+        f = -1.5 * j2 * re * re * inv_r2 * k  # 3/2 J2 mu R^2 / r^5
+        q = 5.0 * z * z * inv_r2
+        ax += f * x * (q - 1.0)
+        ay += f * y * (q - 1.0)
+        az += f * z * (q - 3.0)
+
+    bc = params[P_BC]
+    if bc > 0.0:
+        w = params[P_OMEGA]
+        ux = vx + w * y  # v_rel = v - omega x r, omega = (0, 0, w)
+        uy = vy - w * x
+        uz = vz
+        c = -0.5 * rho_scale * density_kernel(r - re, table) * bc * math.sqrt(ux * ux + uy * uy + uz * uz)
+        ax += c * ux
+        ay += c * uy
+        az += c * uz
+
+    if thrust_rtn:
+        if t0 != 0.0 or t1 != 0.0 or t2 != 0.0:
+            hx = y * vz - z * vy
+            hy = z * vx - x * vz
+            hz = x * vy - y * vx
+            inv_h = 1.0 / math.sqrt(hx * hx + hy * hy + hz * hz)
+            rx, ry, rz = x * inv_r, y * inv_r, z * inv_r
+            nx, ny, nz = hx * inv_h, hy * inv_h, hz * inv_h
+            tx = ny * rz - nz * ry
+            ty = nz * rx - nx * rz
+            tz = nx * ry - ny * rx
+            ax += t0 * rx + t1 * tx + t2 * nx
+            ay += t0 * ry + t1 * ty + t2 * ny
+            az += t0 * rz + t1 * tz + t2 * nz
+    else:
+        ax += t0
+        ay += t1
+        az += t2
+    return ax, ay, az
+
+
+@njit(cache=True)
+def accelerations(
+    states: NDArray[np.float64],
+    params: NDArray[np.float64],
+    table: NDArray[np.float64],
+    rho_scale: NDArray[np.float64],
+    thrust: NDArray[np.float64],
+    thrust_rtn: bool,
+) -> NDArray[np.float64]:
+    """Accelerations (N, 3) [m/s^2] of states (N, 6); `rho_scale` (N,), `thrust` (N, 3)."""
+    n = states.shape[0]
+    out = np.empty((n, 3))
+    for i in range(n):
+        s = states[i]
+        t = thrust[i]
+        out[i, 0], out[i, 1], out[i, 2] = acceleration(
+            s[0], s[1], s[2], s[3], s[4], s[5], params, table, rho_scale[i], t[0], t[1], t[2], thrust_rtn
+        )
+    return out
+
+
+@njit(cache=True)
+def j2_energy(y: NDArray[np.float64], mu: float, re: float, j2: float) -> float:
+    """Specific energy including the J2 potential [m^2/s^2], conserved under two-body + J2.
+
+    E = v^2/2 - mu/r + mu J2 R^2 (3 z^2/r^2 - 1) / (2 r^3)
+    (Vallado Eq. 8-18 with the zonal potential truncated at J2; PHYSICS.md).
+    """
+    x, yy, z = y[0], y[1], y[2]
+    r2 = x * x + yy * yy + z * z
+    r = math.sqrt(r2)
+    v2 = y[3] * y[3] + y[4] * y[4] + y[5] * y[5]
+    return 0.5 * v2 - mu / r + mu * j2 * re * re * (3.0 * z * z / r2 - 1.0) / (2.0 * r2 * r)
+
+
+@njit(cache=True)
+def energy_sma_many(states: NDArray[np.float64], mu: float, re: float, j2: float) -> NDArray[np.float64]:
+    """Energy-based semi-major axis a_E = -mu / (2 E_J2) [m] of states (N, 6)."""
+    out = np.empty(states.shape[0])
+    for i in range(states.shape[0]):
+        out[i] = -mu / (2.0 * j2_energy(states[i], mu, re, j2))
+    return out
+
+
+__all__ = [
+    "N_PARAMS",
+    "P_BC",
+    "P_J2",
+    "P_MU",
+    "P_OMEGA",
+    "P_RE",
+    "acceleration",
+    "accelerations",
+    "energy_sma_many",
+    "j2_energy",
+]

@@ -1,0 +1,244 @@
+"""Fixed-step Runge-Kutta integrators over one state or a batch (numba kernels).
+
+- "rk4": the classical 4th-order Runge-Kutta method (Butcher, *Numerical
+  Methods for Ordinary Differential Equations*, Sec. 32; 4 evaluations a step).
+- "dop853": the 8th-order solution of Dormand-Prince 8(5,3) (Hairer, Norsett &
+  Wanner, *Solving Ordinary Differential Equations I*, 2nd ed., Sec. II.10,
+  code DOP853; 12 evaluations a step), used with a fixed step and no error
+  control. Coefficients as transcribed in SciPy's
+  `scipy/integrate/_ivp/dop853_coefficients.py` (BSD-3).
+
+A batch is a loop over `integrate_one`, so a satellite integrates bit for bit
+the same alone or in a batch, and (each row independent) whatever the number
+of threads of the parallel batch loop.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit, prange
+from numpy.typing import NDArray
+
+from .forces import acceleration
+
+RK4 = 0
+DOP853 = 1
+METHODS: dict[str, int] = {"rk4": RK4, "dop853": DOP853}
+"""method name -> kernel id"""
+ORDER: dict[str, int] = {"rk4": 4, "dop853": 8}
+"""theoretical convergence order of each method"""
+
+_DOP_A = np.array(
+    (
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+        (0.05260015195876773, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+        (0.0197250569845379, 0.0591751709536137, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+        (0.02958758547680685, 0.0, 0.08876275643042054, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+        (0.2413651341592667, 0.0, -0.8845494793282861, 0.924834003261792, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+        (0.037037037037037035, 0.0, 0.0, 0.17082860872947386, 0.12546768756682242, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+        (0.037109375, 0.0, 0.0, 0.17025221101954405, 0.06021653898045596, -0.017578125, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+        (
+            0.03709200011850479,
+            0.0,
+            0.0,
+            0.17038392571223998,
+            0.10726203044637328,
+            -0.015319437748624402,
+            0.008273789163814023,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+        ),
+        (
+            0.6241109587160757,
+            0.0,
+            0.0,
+            -3.3608926294469414,
+            -0.868219346841726,
+            27.59209969944671,
+            20.154067550477894,
+            -43.48988418106996,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+        ),
+        (
+            0.47766253643826434,
+            0.0,
+            0.0,
+            -2.4881146199716677,
+            -0.590290826836843,
+            21.230051448181193,
+            15.279233632882423,
+            -33.28821096898486,
+            -0.020331201708508627,
+            0.0,
+            0.0,
+            0.0,
+        ),
+        (
+            -0.9371424300859873,
+            0.0,
+            0.0,
+            5.186372428844064,
+            1.0914373489967295,
+            -8.149787010746927,
+            -18.52006565999696,
+            22.739487099350505,
+            2.4936055526796523,
+            -3.0467644718982196,
+            0.0,
+            0.0,
+        ),
+        (
+            2.273310147516538,
+            0.0,
+            0.0,
+            -10.53449546673725,
+            -2.0008720582248625,
+            -17.9589318631188,
+            27.94888452941996,
+            -2.8589982771350235,
+            -8.87285693353063,
+            12.360567175794303,
+            0.6433927460157636,
+            0.0,
+        ),
+    )
+)
+_DOP_B = np.array(
+    (
+        0.054293734116568765,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        4.450312892752409,
+        1.8915178993145003,
+        -5.801203960010585,
+        0.3111643669578199,
+        -0.1521609496625161,
+        0.20136540080403034,
+        0.04471061572777259,
+    )
+)
+_DOP_STAGES = 12
+
+
+@njit(cache=True, error_model="numpy")
+def _rk4(y, n_steps, h, params, table, rho_scale, t0, t1, t2, rtn):  # type: ignore[no-untyped-def]
+    x, yy, z, vx, vy, vz = y[0], y[1], y[2], y[3], y[4], y[5]
+    hh = 0.5 * h
+    h6 = h / 6.0
+    for _ in range(n_steps):
+        a1x, a1y, a1z = acceleration(x, yy, z, vx, vy, vz, params, table, rho_scale, t0, t1, t2, rtn)
+        x2, y2, z2 = x + hh * vx, yy + hh * vy, z + hh * vz
+        u2, v2, w2 = vx + hh * a1x, vy + hh * a1y, vz + hh * a1z
+        a2x, a2y, a2z = acceleration(x2, y2, z2, u2, v2, w2, params, table, rho_scale, t0, t1, t2, rtn)
+        x3, y3, z3 = x + hh * u2, yy + hh * v2, z + hh * w2
+        u3, v3, w3 = vx + hh * a2x, vy + hh * a2y, vz + hh * a2z
+        a3x, a3y, a3z = acceleration(x3, y3, z3, u3, v3, w3, params, table, rho_scale, t0, t1, t2, rtn)
+        x4, y4, z4 = x + h * u3, yy + h * v3, z + h * w3
+        u4, v4, w4 = vx + h * a3x, vy + h * a3y, vz + h * a3z
+        a4x, a4y, a4z = acceleration(x4, y4, z4, u4, v4, w4, params, table, rho_scale, t0, t1, t2, rtn)
+        x += h6 * (vx + 2.0 * (u2 + u3) + u4)
+        yy += h6 * (vy + 2.0 * (v2 + v3) + v4)
+        z += h6 * (vz + 2.0 * (w2 + w3) + w4)
+        vx += h6 * (a1x + 2.0 * (a2x + a3x) + a4x)
+        vy += h6 * (a1y + 2.0 * (a2y + a3y) + a4y)
+        vz += h6 * (a1z + 2.0 * (a2z + a3z) + a4z)
+    y[0], y[1], y[2], y[3], y[4], y[5] = x, yy, z, vx, vy, vz
+
+
+@njit(cache=True, error_model="numpy")
+def _dop853(y, n_steps, h, params, table, rho_scale, t0, t1, t2, rtn):  # type: ignore[no-untyped-def]
+    k = np.empty((_DOP_STAGES, 6))  # stage derivatives (velocity, acceleration)
+    x, yy, z, vx, vy, vz = y[0], y[1], y[2], y[3], y[4], y[5]
+    for _ in range(n_steps):
+        ax, ay, az = acceleration(x, yy, z, vx, vy, vz, params, table, rho_scale, t0, t1, t2, rtn)
+        k[0, 0], k[0, 1], k[0, 2], k[0, 3], k[0, 4], k[0, 5] = vx, vy, vz, ax, ay, az
+        for s in range(1, _DOP_STAGES):
+            d0 = d1 = d2 = d3 = d4 = d5 = 0.0
+            for m in range(s):
+                a = _DOP_A[s, m]
+                d0 += a * k[m, 0]
+                d1 += a * k[m, 1]
+                d2 += a * k[m, 2]
+                d3 += a * k[m, 3]
+                d4 += a * k[m, 4]
+                d5 += a * k[m, 5]
+            sx, sy, sz = x + h * d0, yy + h * d1, z + h * d2
+            su, sv, sw = vx + h * d3, vy + h * d4, vz + h * d5
+            ax, ay, az = acceleration(sx, sy, sz, su, sv, sw, params, table, rho_scale, t0, t1, t2, rtn)
+            k[s, 0], k[s, 1], k[s, 2], k[s, 3], k[s, 4], k[s, 5] = su, sv, sw, ax, ay, az
+        d0 = d1 = d2 = d3 = d4 = d5 = 0.0
+        for m in range(_DOP_STAGES):
+            b = _DOP_B[m]
+            d0 += b * k[m, 0]
+            d1 += b * k[m, 1]
+            d2 += b * k[m, 2]
+            d3 += b * k[m, 3]
+            d4 += b * k[m, 4]
+            d5 += b * k[m, 5]
+        x, yy, z = x + h * d0, yy + h * d1, z + h * d2
+        vx, vy, vz = vx + h * d3, vy + h * d4, vz + h * d5
+    y[0], y[1], y[2], y[3], y[4], y[5] = x, yy, z, vx, vy, vz
+
+
+@njit(cache=True, error_model="numpy")
+def integrate_one(
+    y: NDArray[np.float64],
+    n_steps: int,
+    h: float,
+    method: int,
+    params: NDArray[np.float64],
+    table: NDArray[np.float64],
+    rho_scale: float,
+    thrust: NDArray[np.float64],
+    thrust_rtn: bool,
+) -> None:
+    """Advance state `y` (6,) [m, m/s] in place by `n_steps` steps of `h` [s]."""
+    if method == RK4:
+        _rk4(y, n_steps, h, params, table, rho_scale, thrust[0], thrust[1], thrust[2], thrust_rtn)
+    else:
+        _dop853(y, n_steps, h, params, table, rho_scale, thrust[0], thrust[1], thrust[2], thrust_rtn)
+
+
+@njit(cache=True)
+def integrate_batch(
+    states: NDArray[np.float64],
+    n_steps: int,
+    h: float,
+    method: int,
+    params: NDArray[np.float64],
+    table: NDArray[np.float64],
+    rho_scale: NDArray[np.float64],
+    thrust: NDArray[np.float64],
+    thrust_rtn: bool,
+) -> None:
+    """Advance `states` (N, 6) in place; `rho_scale` (N,), `thrust` (N, 3). One thread."""
+    for i in range(states.shape[0]):
+        integrate_one(states[i], n_steps, h, method, params, table, rho_scale[i], thrust[i], thrust_rtn)
+
+
+@njit(cache=True, parallel=True)
+def integrate_batch_parallel(
+    states: NDArray[np.float64],
+    n_steps: int,
+    h: float,
+    method: int,
+    params: NDArray[np.float64],
+    table: NDArray[np.float64],
+    rho_scale: NDArray[np.float64],
+    thrust: NDArray[np.float64],
+    thrust_rtn: bool,
+) -> None:
+    """`integrate_batch` with the satellites spread over numba's threads (same results)."""
+    for i in prange(states.shape[0]):
+        integrate_one(states[i], n_steps, h, method, params, table, rho_scale[i], thrust[i], thrust_rtn)
+
+
+__all__ = ["DOP853", "METHODS", "ORDER", "RK4", "integrate_batch", "integrate_batch_parallel", "integrate_one"]
