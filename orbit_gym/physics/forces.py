@@ -48,7 +48,11 @@ def acceleration(
     vx: float,
     vy: float,
     vz: float,
-    params: NDArray[np.float64],
+    mu: float,
+    c_j2: float,
+    re: float,
+    bc: float,
+    w: float,
     table: NDArray[np.float64],
     rho_scale: float,
     t0: float,
@@ -58,30 +62,29 @@ def acceleration(
 ) -> tuple[float, float, float]:
     """Acceleration (ax, ay, az) [m/s^2] at ECI position (x, y, z) [m], velocity (vx, vy, vz) [m/s].
 
-    `table` is an atmosphere layer table (rows h0 [m], rho0 [kg/m^3], H [m]),
-    `rho_scale` its density factor [-], (t0, t1, t2) the thrust acceleration
-    [m/s^2] in ECI, or in RTN when `thrust_rtn`. Scalars in and out: the
-    integrators keep the state in registers.
+    Force model (see `unpack`): `mu` [m^3/s^2], `c_j2` = 3/2 J2 mu R^2 [m^5/s^2],
+    `re` = R [m], `bc` = C_D A / m [m^2/kg], `w` the atmosphere's rotation
+    rate [rad/s]; `table` an atmosphere layer table (rows h0 [m], rho0
+    [kg/m^3], H [m]) and `rho_scale` its density factor [-]; (t0, t1, t2) the
+    thrust acceleration [m/s^2] in ECI, or in RTN when `thrust_rtn`. Scalars
+    in and out: the integrators keep the state in registers.
     """
     r2 = x * x + y * y + z * z
     r = math.sqrt(r2)
-    inv_r = 1.0 / r  # one division: a step's evaluations form a serial chain, so latency counts
+    inv_r = 1.0 / r  # the only division: a step's evaluations are chained, so latency counts
     inv_r2 = inv_r * inv_r
-    k = -params[P_MU] * inv_r2 * inv_r
+    inv_r3 = inv_r2 * inv_r
+    k = -mu * inv_r3
     ax, ay, az = k * x, k * y, k * z
 
-    j2 = params[P_J2]
-    re = params[P_RE]
-    if j2 != 0.0:
-        f = -1.5 * j2 * re * re * inv_r2 * k  # 3/2 J2 mu R^2 / r^5
+    if c_j2 != 0.0:
+        f = c_j2 * inv_r3 * inv_r2  # 3/2 J2 mu R^2 / r^5
         q = 5.0 * z * z * inv_r2
         ax += f * x * (q - 1.0)
         ay += f * y * (q - 1.0)
         az += f * z * (q - 3.0)
 
-    bc = params[P_BC]
     if bc > 0.0:
-        w = params[P_OMEGA]
         ux = vx + w * y  # v_rel = v - omega x r, omega = (0, 0, w)
         uy = vy - w * x
         uz = vz
@@ -90,8 +93,8 @@ def acceleration(
         ay += c * uy
         az += c * uz
 
-    if thrust_rtn:
-        if t0 != 0.0 or t1 != 0.0 or t2 != 0.0:
+    if t0 != 0.0 or t1 != 0.0 or t2 != 0.0:
+        if thrust_rtn:
             hx = y * vz - z * vy
             hy = z * vx - x * vz
             hz = x * vy - y * vx
@@ -104,11 +107,18 @@ def acceleration(
             ax += t0 * rx + t1 * tx + t2 * nx
             ay += t0 * ry + t1 * ty + t2 * ny
             az += t0 * rz + t1 * tz + t2 * nz
-    else:
-        ax += t0
-        ay += t1
-        az += t2
+        else:
+            ax += t0
+            ay += t1
+            az += t2
     return ax, ay, az
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def unpack(params: NDArray[np.float64]) -> tuple[float, float, float, float, float]:
+    """(mu, c_j2 = 3/2 J2 mu R^2, R, B, omega) from a packed parameter vector, for `acceleration`."""
+    mu, re = params[P_MU], params[P_RE]
+    return mu, 1.5 * params[P_J2] * mu * re * re, re, params[P_BC], params[P_OMEGA]
 
 
 @njit(cache=True)
@@ -123,11 +133,12 @@ def accelerations(
     """Accelerations (N, 3) [m/s^2] of states (N, 6); `rho_scale` (N,), `thrust` (N, 3)."""
     n = states.shape[0]
     out = np.empty((n, 3))
+    mu, c_j2, re, bc, w = unpack(params)
     for i in range(n):
         s = states[i]
         t = thrust[i]
         out[i, 0], out[i, 1], out[i, 2] = acceleration(
-            s[0], s[1], s[2], s[3], s[4], s[5], params, table, rho_scale[i], t[0], t[1], t[2], thrust_rtn
+            s[0], s[1], s[2], s[3], s[4], s[5], mu, c_j2, re, bc, w, table, rho_scale[i], t[0], t[1], t[2], thrust_rtn
         )
     return out
 
@@ -166,4 +177,5 @@ __all__ = [
     "accelerations",
     "energy_sma_many",
     "j2_energy",
+    "unpack",
 ]

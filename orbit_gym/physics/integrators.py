@@ -19,7 +19,7 @@ import numpy as np
 from numba import njit, prange
 from numpy.typing import NDArray
 
-from .forces import acceleration
+from .forces import acceleration, unpack
 
 RK4 = 0
 DOP853 = 1
@@ -129,21 +129,22 @@ _DOP_STAGES = 12
 
 
 @njit(cache=True, error_model="numpy")
-def _rk4(y, n_steps, h, params, table, rho_scale, t0, t1, t2, rtn):  # type: ignore[no-untyped-def]
+def _rk4(y, n_steps, h, fm, table, rho_scale, t0, t1, t2, rtn):  # type: ignore[no-untyped-def]
+    mu, cj, re, bc, w = fm
     x, yy, z, vx, vy, vz = y[0], y[1], y[2], y[3], y[4], y[5]
     hh = 0.5 * h
     h6 = h / 6.0
     for _ in range(n_steps):
-        a1x, a1y, a1z = acceleration(x, yy, z, vx, vy, vz, params, table, rho_scale, t0, t1, t2, rtn)
+        a1x, a1y, a1z = acceleration(x, yy, z, vx, vy, vz, mu, cj, re, bc, w, table, rho_scale, t0, t1, t2, rtn)
         x2, y2, z2 = x + hh * vx, yy + hh * vy, z + hh * vz
         u2, v2, w2 = vx + hh * a1x, vy + hh * a1y, vz + hh * a1z
-        a2x, a2y, a2z = acceleration(x2, y2, z2, u2, v2, w2, params, table, rho_scale, t0, t1, t2, rtn)
+        a2x, a2y, a2z = acceleration(x2, y2, z2, u2, v2, w2, mu, cj, re, bc, w, table, rho_scale, t0, t1, t2, rtn)
         x3, y3, z3 = x + hh * u2, yy + hh * v2, z + hh * w2
         u3, v3, w3 = vx + hh * a2x, vy + hh * a2y, vz + hh * a2z
-        a3x, a3y, a3z = acceleration(x3, y3, z3, u3, v3, w3, params, table, rho_scale, t0, t1, t2, rtn)
+        a3x, a3y, a3z = acceleration(x3, y3, z3, u3, v3, w3, mu, cj, re, bc, w, table, rho_scale, t0, t1, t2, rtn)
         x4, y4, z4 = x + h * u3, yy + h * v3, z + h * w3
         u4, v4, w4 = vx + h * a3x, vy + h * a3y, vz + h * a3z
-        a4x, a4y, a4z = acceleration(x4, y4, z4, u4, v4, w4, params, table, rho_scale, t0, t1, t2, rtn)
+        a4x, a4y, a4z = acceleration(x4, y4, z4, u4, v4, w4, mu, cj, re, bc, w, table, rho_scale, t0, t1, t2, rtn)
         x += h6 * (vx + 2.0 * (u2 + u3) + u4)
         yy += h6 * (vy + 2.0 * (v2 + v3) + v4)
         z += h6 * (vz + 2.0 * (w2 + w3) + w4)
@@ -154,11 +155,12 @@ def _rk4(y, n_steps, h, params, table, rho_scale, t0, t1, t2, rtn):  # type: ign
 
 
 @njit(cache=True, error_model="numpy")
-def _dop853(y, n_steps, h, params, table, rho_scale, t0, t1, t2, rtn):  # type: ignore[no-untyped-def]
+def _dop853(y, n_steps, h, fm, table, rho_scale, t0, t1, t2, rtn):  # type: ignore[no-untyped-def]
+    mu, cj, re, bc, w = fm
     k = np.empty((_DOP_STAGES, 6))  # stage derivatives (velocity, acceleration)
     x, yy, z, vx, vy, vz = y[0], y[1], y[2], y[3], y[4], y[5]
     for _ in range(n_steps):
-        ax, ay, az = acceleration(x, yy, z, vx, vy, vz, params, table, rho_scale, t0, t1, t2, rtn)
+        ax, ay, az = acceleration(x, yy, z, vx, vy, vz, mu, cj, re, bc, w, table, rho_scale, t0, t1, t2, rtn)
         k[0, 0], k[0, 1], k[0, 2], k[0, 3], k[0, 4], k[0, 5] = vx, vy, vz, ax, ay, az
         for s in range(1, _DOP_STAGES):
             d0 = d1 = d2 = d3 = d4 = d5 = 0.0
@@ -172,7 +174,7 @@ def _dop853(y, n_steps, h, params, table, rho_scale, t0, t1, t2, rtn):  # type: 
                 d5 += a * k[m, 5]
             sx, sy, sz = x + h * d0, yy + h * d1, z + h * d2
             su, sv, sw = vx + h * d3, vy + h * d4, vz + h * d5
-            ax, ay, az = acceleration(sx, sy, sz, su, sv, sw, params, table, rho_scale, t0, t1, t2, rtn)
+            ax, ay, az = acceleration(sx, sy, sz, su, sv, sw, mu, cj, re, bc, w, table, rho_scale, t0, t1, t2, rtn)
             k[s, 0], k[s, 1], k[s, 2], k[s, 3], k[s, 4], k[s, 5] = su, sv, sw, ax, ay, az
         d0 = d1 = d2 = d3 = d4 = d5 = 0.0
         for m in range(_DOP_STAGES):
@@ -201,10 +203,11 @@ def integrate_one(
     thrust_rtn: bool,
 ) -> None:
     """Advance state `y` (6,) [m, m/s] in place by `n_steps` steps of `h` [s]."""
+    fm = unpack(params)
     if method == RK4:
-        _rk4(y, n_steps, h, params, table, rho_scale, thrust[0], thrust[1], thrust[2], thrust_rtn)
+        _rk4(y, n_steps, h, fm, table, rho_scale, thrust[0], thrust[1], thrust[2], thrust_rtn)
     else:
-        _dop853(y, n_steps, h, params, table, rho_scale, thrust[0], thrust[1], thrust[2], thrust_rtn)
+        _dop853(y, n_steps, h, fm, table, rho_scale, thrust[0], thrust[1], thrust[2], thrust_rtn)
 
 
 @njit(cache=True)

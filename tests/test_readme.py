@@ -1,0 +1,27 @@
+"""The README's set-up commands are the ones CI runs, and its quick start runs."""
+
+import re
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+README = (ROOT / "README.md").read_text()
+
+
+def test_ci_runs_the_readme_commands() -> None:
+    setup = re.search(r"## Set up\n.*?```bash\n(.*?)```", README, re.S)
+    assert setup is not None
+    commands = [line.split("#")[0].strip() for line in setup.group(1).splitlines() if line.strip()]
+    ci = (ROOT / ".ci" / "run").read_text()
+    assert len(commands) == 2
+    for command in commands:
+        assert command in ci.splitlines(), command
+
+
+def test_quick_start_runs() -> None:
+    block = re.search(r"## Quick start\n.*?```python\n(.*?)```", README, re.S)
+    assert block is not None
+    namespace: dict[str, object] = {}
+    exec(compile(block.group(1), "README.md", "exec"), namespace)
+    decay = namespace["model"].energy_sma(namespace["state"]) - namespace["model"].energy_sma(namespace["day"])  # type: ignore[attr-defined]
+    assert 300.0 < decay < 500.0  # the README says ~390 m
+    assert namespace["raised"].shape == (1000, 6)  # type: ignore[attr-defined]
