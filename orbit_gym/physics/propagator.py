@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
+from numba import njit
 from numpy.typing import NDArray
 
 from ._validation import finite_array, finite_scalar, nonnegative_scalar, positive_scalar
@@ -97,11 +98,28 @@ class ForceModel:
         return a[()] if a.ndim == 0 else a
 
 
+@njit(cache=True)
+def _state_problem(states: NDArray[np.float64]) -> int:
+    """0 if every state (N, 6) is usable; 1 if one is not finite; 2 if one has r = 0 (one pass, no temporaries)."""
+    for i in range(states.shape[0]):
+        for j in range(6):
+            if not math.isfinite(states[i, j]):
+                return 1
+        if states[i, 0] == 0.0 and states[i, 1] == 0.0 and states[i, 2] == 0.0:
+            return 2
+    return 0
+
+
 def _check_state(state: Any) -> tuple[NDArray[np.float64], tuple[int, ...]]:
-    arr = finite_array("state", state, last_dim=6)
+    arr = np.asarray(state, dtype=np.float64)
+    if arr.ndim == 0 or arr.shape[-1] != 6:
+        raise ValueError(f"state: expected shape (..., 6), got {arr.shape}")
     shape = arr.shape[:-1]
     flat = np.ascontiguousarray(arr.reshape(-1, 6))
-    if np.any(np.einsum("ij,ij->i", flat[:, :3], flat[:, :3]) == 0.0):
+    problem = _state_problem(flat)
+    if problem == 1:
+        raise ValueError("state: must be finite (got NaN or inf)")
+    if problem == 2:
         raise ValueError("state: position must be non-zero (|r| > 0 m)")
     return flat, shape
 
@@ -167,8 +185,8 @@ def propagate(
     h = dur / n_steps
     kernel = integrate_batch_parallel if out.shape[0] >= PARALLEL_MIN_BATCH else integrate_batch
     kernel(out, n_steps, h, METHODS[method], fm.params, fm.table, scale, thrust_arr, thrust_frame == "rtn")
-    if not np.all(np.isfinite(out)):
-        raise FloatingPointError("propagate: the trajectory left the valid domain (passed through r = 0)")
+    if _state_problem(out) != 0:
+        raise FloatingPointError("propagate: the integration gave a non-finite state (r reached 0, or it diverged)")
     return out.reshape((*shape, 6))
 
 

@@ -355,6 +355,11 @@ def test_force_model_rejects_bad_parameters(kwargs: dict[str, object], message: 
         ForceModel(**kwargs)  # type: ignore[arg-type]
 
 
+def test_a_diverging_integration_raises_instead_of_returning_inf() -> None:
+    with pytest.raises(FloatingPointError, match="non-finite state"):
+        propagate([7e6, 0.0, 0.0, 0.0, 1e307, 0.0], 100.0)
+
+
 def test_importing_physics_imports_neither_gymnasium_nor_torch() -> None:
     code = "import sys, orbit_gym.physics; print(sorted(m for m in ('gymnasium', 'torch') if m in sys.modules))"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
