@@ -126,6 +126,7 @@ _DOP_B = np.array(
     )
 )
 _DOP_STAGES = 12
+_DOP_AB = np.vstack([_DOP_A, _DOP_B])  # the Butcher tableau's A with b as its last row
 
 
 @njit(cache=True, error_model="numpy")
@@ -162,10 +163,11 @@ def _dop853(y, n_steps, h, fm, table, rho_scale, t0, t1, t2, rtn):  # type: igno
     for _ in range(n_steps):
         ax, ay, az = acceleration(x, yy, z, vx, vy, vz, mu, cj, re, bc, w, table, rho_scale, t0, t1, t2, rtn)
         k[0, 0], k[0, 1], k[0, 2], k[0, 3], k[0, 4], k[0, 5] = vx, vy, vz, ax, ay, az
-        for s in range(1, _DOP_STAGES):
+        # Rows 1..11 of _DOP_AB build the stages; row 12 (the weights b) the 8th-order solution.
+        for s in range(1, _DOP_STAGES + 1):
             d0 = d1 = d2 = d3 = d4 = d5 = 0.0
             for m in range(s):
-                a = _DOP_A[s, m]
+                a = _DOP_AB[s, m]
                 d0 += a * k[m, 0]
                 d1 += a * k[m, 1]
                 d2 += a * k[m, 2]
@@ -174,19 +176,11 @@ def _dop853(y, n_steps, h, fm, table, rho_scale, t0, t1, t2, rtn):  # type: igno
                 d5 += a * k[m, 5]
             sx, sy, sz = x + h * d0, yy + h * d1, z + h * d2
             su, sv, sw = vx + h * d3, vy + h * d4, vz + h * d5
-            ax, ay, az = acceleration(sx, sy, sz, su, sv, sw, mu, cj, re, bc, w, table, rho_scale, t0, t1, t2, rtn)
-            k[s, 0], k[s, 1], k[s, 2], k[s, 3], k[s, 4], k[s, 5] = su, sv, sw, ax, ay, az
-        d0 = d1 = d2 = d3 = d4 = d5 = 0.0
-        for m in range(_DOP_STAGES):
-            b = _DOP_B[m]
-            d0 += b * k[m, 0]
-            d1 += b * k[m, 1]
-            d2 += b * k[m, 2]
-            d3 += b * k[m, 3]
-            d4 += b * k[m, 4]
-            d5 += b * k[m, 5]
-        x, yy, z = x + h * d0, yy + h * d1, z + h * d2
-        vx, vy, vz = vx + h * d3, vy + h * d4, vz + h * d5
+            if s == _DOP_STAGES:
+                x, yy, z, vx, vy, vz = sx, sy, sz, su, sv, sw
+            else:
+                ax, ay, az = acceleration(sx, sy, sz, su, sv, sw, mu, cj, re, bc, w, table, rho_scale, t0, t1, t2, rtn)
+                k[s, 0], k[s, 1], k[s, 2], k[s, 3], k[s, 4], k[s, 5] = su, sv, sw, ax, ay, az
     y[0], y[1], y[2], y[3], y[4], y[5] = x, yy, z, vx, vy, vz
 
 
@@ -210,7 +204,11 @@ def integrate_one(
         _dop853(y, n_steps, h, fm, table, rho_scale, thrust[0], thrust[1], thrust[2], thrust_rtn)
 
 
-@njit(cache=True)
+PARALLEL_MIN_BATCH = 64
+"""Batches at least this large are spread over numba's threads (below it, thread start-up costs more)."""
+
+
+@njit(cache=True, parallel=True)
 def integrate_batch(
     states: NDArray[np.float64],
     n_steps: int,
@@ -222,26 +220,18 @@ def integrate_batch(
     thrust: NDArray[np.float64],
     thrust_rtn: bool,
 ) -> None:
-    """Advance `states` (N, 6) in place; `rho_scale` (N,), `thrust` (N, 3). One thread."""
-    for i in range(states.shape[0]):
-        integrate_one(states[i], n_steps, h, method, params, table, rho_scale[i], thrust[i], thrust_rtn)
+    """Advance `states` (N, 6) in place; `rho_scale` (N,), `thrust` (N, 3).
+
+    Each row is `integrate_one`, so results do not depend on N or on the
+    number of threads.
+    """
+    n = states.shape[0]
+    if n < PARALLEL_MIN_BATCH:
+        for i in range(n):
+            integrate_one(states[i], n_steps, h, method, params, table, rho_scale[i], thrust[i], thrust_rtn)
+    else:
+        for i in prange(n):
+            integrate_one(states[i], n_steps, h, method, params, table, rho_scale[i], thrust[i], thrust_rtn)
 
 
-@njit(cache=True, parallel=True)
-def integrate_batch_parallel(
-    states: NDArray[np.float64],
-    n_steps: int,
-    h: float,
-    method: int,
-    params: NDArray[np.float64],
-    table: NDArray[np.float64],
-    rho_scale: NDArray[np.float64],
-    thrust: NDArray[np.float64],
-    thrust_rtn: bool,
-) -> None:
-    """`integrate_batch` with the satellites spread over numba's threads (same results)."""
-    for i in prange(states.shape[0]):
-        integrate_one(states[i], n_steps, h, method, params, table, rho_scale[i], thrust[i], thrust_rtn)
-
-
-__all__ = ["DOP853", "METHODS", "ORDER", "RK4", "integrate_batch", "integrate_batch_parallel", "integrate_one"]
+__all__ = ["DOP853", "METHODS", "ORDER", "PARALLEL_MIN_BATCH", "RK4", "integrate_batch", "integrate_one"]

@@ -14,14 +14,11 @@ from ._validation import finite_array, finite_scalar, nonnegative_scalar, positi
 from .atmosphere import Atmosphere
 from .constants import J2_EARTH, MU_EARTH, OMEGA_EARTH, R_EARTH
 from .forces import N_PARAMS, P_BC, P_J2, P_MU, P_OMEGA, P_RE, accelerations, energy_sma_many
-from .integrators import METHODS, integrate_batch, integrate_batch_parallel
+from .integrators import METHODS, integrate_batch
 
 DEFAULT_STEPS: dict[str, float] = {"rk4": 10.0, "dop853": 180.0}
 """Default integrator step [s] per method: each keeps a 400 km orbit (two-body + J2)
 within 1 m of the exact solution after one day (benchmarks/bench_propagator.py)."""
-
-PARALLEL_MIN_BATCH = 64
-"""Batches at least this large are spread over numba's threads."""
 
 _EMPTY_TABLE = np.zeros((1, 3))
 _EMPTY_TABLE[0, 1:] = 1.0
@@ -183,8 +180,7 @@ def propagate(
         return out.reshape((*shape, 6))
     n_steps = max(1, math.ceil(dur / h_max - 1e-9))
     h = dur / n_steps
-    kernel = integrate_batch_parallel if out.shape[0] >= PARALLEL_MIN_BATCH else integrate_batch
-    kernel(out, n_steps, h, METHODS[method], fm.params, fm.table, scale, thrust_arr, thrust_frame == "rtn")
+    integrate_batch(out, n_steps, h, METHODS[method], fm.params, fm.table, scale, thrust_arr, thrust_frame == "rtn")
     if _state_problem(out) != 0:
         raise FloatingPointError("propagate: the integration gave a non-finite state (r reached 0, or it diverged)")
     return out.reshape((*shape, 6))

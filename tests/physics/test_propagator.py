@@ -23,7 +23,7 @@ from orbit_gym.physics import (
     rv_to_coe,
     specific_energy,
 )
-from orbit_gym.physics.integrators import ORDER, integrate_batch, integrate_batch_parallel
+from orbit_gym.physics.integrators import ORDER, PARALLEL_MIN_BATCH, integrate_batch, integrate_one
 
 from .helpers import leo_state, state_from_elements
 
@@ -252,22 +252,20 @@ def test_batch_is_bit_identical_to_single_states(method: str) -> None:
 
 def test_parallel_batch_does_not_depend_on_thread_count() -> None:
     fm = ForceModel(atmosphere=PiecewiseExponential(), ballistic_coefficient=0.022)
-    states, thrust = _batch(64)
+    states, thrust = _batch(PARALLEL_MIN_BATCH)
     scale = np.ones(len(states))
-    serial = states.copy()
-    integrate_batch(serial, 60, 10.0, 0, fm.params, fm.table, scale, thrust, True)
-    results = []
+    one_by_one = states.copy()
+    for i in range(len(states)):
+        integrate_one(one_by_one[i], 60, 10.0, 0, fm.params, fm.table, 1.0, thrust[i], True)
     previous = numba.get_num_threads()
     try:
         for threads in sorted({1, numba.config.NUMBA_NUM_THREADS}):
             numba.set_num_threads(threads)
             out = states.copy()
-            integrate_batch_parallel(out, 60, 10.0, 0, fm.params, fm.table, scale, thrust, True)
-            results.append(out)
+            integrate_batch(out, 60, 10.0, 0, fm.params, fm.table, scale, thrust, True)
+            assert np.array_equal(out, one_by_one), threads
     finally:
         numba.set_num_threads(previous)
-    for out in results:
-        assert np.array_equal(out, serial)
 
 
 def test_leading_dimensions_are_kept() -> None:
