@@ -34,14 +34,16 @@ from numpy.typing import NDArray
 
 from ._validation import finite_array, positive_scalar
 from .constants import MU_EARTH
+from .element_kernels import (
+    ECC_TOL,
+    INC_TOL,
+    PARABOLIC_TOL,
+    RECTILINEAR,
+    ZERO_RADIUS,
+    coe2rv_many,
+    rv2coe_many,
+)
 from .frames import rot313
-
-ECC_TOL = 1e-10
-"""Eccentricity at or below which an orbit counts as circular [-]."""
-INC_TOL = 1e-10
-"""sin(i) at or below which an orbit counts as equatorial [-]."""
-PARABOLIC_TOL = 1e-12
-"""|1 - e| at or below which an orbit counts as parabolic (a = inf) [-]."""
 
 _TWO_PI = 2.0 * np.pi
 
@@ -71,17 +73,6 @@ def _out(x: NDArray[np.float64]) -> Any:
 
 def _dot(a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64]:
     return np.einsum("...k,...k->...", a, b)
-
-
-def _wrap(angle: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Angle in [0, 2*pi) (np.mod of a tiny negative angle rounds to 2*pi itself)."""
-    w = np.mod(angle, _TWO_PI)
-    return np.where(w >= _TWO_PI, 0.0, w)
-
-
-def _angle_about(a: NDArray[np.float64], b: NDArray[np.float64], axis: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Angle from a to b, measured positive about the unit vector `axis`, in [0, 2*pi)."""
-    return _wrap(np.arctan2(_dot(np.cross(a, b), axis), _dot(a, b)))
 
 
 def _mu(mu: Any) -> float:
@@ -123,34 +114,15 @@ def rv_to_coe(r: Any, v: Any, mu: float = MU_EARTH) -> OrbitalElements:
     """
     mu = _mu(mu)
     r_arr, v_arr = _rv(r, v)
-    rmag = np.linalg.norm(r_arr, axis=-1)
-    if np.any(rmag == 0.0):
+    shape = r_arr.shape[:-1]
+    states = np.concatenate([r_arr, v_arr], axis=-1).reshape(-1, 6)
+    out = np.empty((states.shape[0], 7))
+    status = rv2coe_many(states, mu, out)
+    if status == ZERO_RADIUS:
         raise ValueError("r: position must be non-zero (|r| > 0 m)")
-    h = np.cross(r_arr, v_arr)
-    hmag = np.linalg.norm(h, axis=-1)
-    if np.any(hmag <= 1e-12 * rmag * np.linalg.norm(v_arr, axis=-1)) or np.any(hmag == 0.0):
+    if status == RECTILINEAR:
         raise ValueError("r, v: rectilinear orbit (h = r x v = 0) has no orbital elements; need |r x v| > 0")
-    hhat = h / hmag[..., None]
-    evec = np.cross(v_arr, h) / mu - r_arr / rmag[..., None]
-    e = np.linalg.norm(evec, axis=-1)
-    p = hmag**2 / mu
-    parabolic = np.abs(1.0 - e) <= PARABOLIC_TOL
-    with np.errstate(divide="ignore"):
-        a = np.where(parabolic, np.inf, p / np.where(parabolic, 1.0, 1.0 - e**2))
-    i = np.arctan2(np.hypot(h[..., 0], h[..., 1]), h[..., 2])
-
-    node = np.stack([-h[..., 1], h[..., 0], np.zeros_like(hmag)], axis=-1)
-    nmag = np.linalg.norm(node, axis=-1)
-    equatorial = nmag <= INC_TOL * hmag
-    circular = e <= ECC_TOL
-    x_axis = np.broadcast_to(np.array([1.0, 0.0, 0.0]), node.shape)
-    node_dir = np.where(equatorial[..., None], x_axis, node)
-    peri_dir = np.where(circular[..., None], node_dir, evec)
-
-    raan = np.where(equatorial, 0.0, _wrap(np.arctan2(node[..., 1], node[..., 0])))
-    argp = np.where(circular, 0.0, _angle_about(node_dir, peri_dir, hhat))
-    nu = _angle_about(peri_dir, r_arr, hhat)
-    return OrbitalElements(*(_out(x) for x in (p, a, e, i, raan, argp, nu)))
+    return OrbitalElements(*(_out(out[:, k].reshape(shape)) for k in range(7)))
 
 
 def coe_to_rv(
@@ -174,15 +146,14 @@ def coe_to_rv(
     denom = 1.0 + e_a * np.cos(nu_a)
     if np.any(denom <= 0.0):
         raise ValueError("nu: for e >= 1 the true anomaly must satisfy 1 + e cos(nu) > 0 (inside the asymptotes)")
-    rmag = p_a / denom
-    k = np.sqrt(mu / p_a)
-    zero = np.zeros(np.broadcast_shapes(rmag.shape, nu_a.shape))
-    r_pf = np.stack([rmag * np.cos(nu_a) + zero, rmag * np.sin(nu_a) + zero, zero], axis=-1)
-    v_pf = np.stack([-k * np.sin(nu_a) + zero, k * (e_a + np.cos(nu_a)) + zero, zero], axis=-1)
-    rot = rot313(raan, i, argp)
-    r_eci = np.einsum("...jk,...k->...j", rot, r_pf)
-    v_eci = np.einsum("...jk,...k->...j", rot, v_pf)
-    return r_eci, v_eci
+    angles = (finite_array("i", i), finite_array("raan", raan), finite_array("argp", argp))
+    elements = np.broadcast_arrays(p_a, e_a, *angles, nu_a)
+    shape = elements[0].shape
+    packed = np.stack([np.ravel(x) for x in elements], axis=-1)
+    out = np.empty((packed.shape[0], 6))
+    coe2rv_many(packed, mu, out)
+    out = out.reshape((*shape, 6))
+    return out[..., :3], out[..., 3:]
 
 
 def perifocal_matrix(r: Any, v: Any, mu: float = MU_EARTH) -> NDArray[np.float64]:

@@ -24,6 +24,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ._validation import finite_array
+from .element_kernels import rot313_many
 
 Matrix = NDArray[np.float64]
 
@@ -77,20 +78,12 @@ def rot313(raan: Any, i: Any, argp: Any) -> Matrix:
     The lecture's T313(raan, i, argp) (Vallado Eq. 2-98 in transposed form;
     Curtis Eq. 4.49 transposed). Angles [rad]; columns are p1, p2, p3 in GE.
     """
-    raan_a, i_a, argp_a = np.broadcast_arrays(
-        finite_array("raan", raan), finite_array("i", i), finite_array("argp", argp)
-    )
-    co, so = np.cos(raan_a), np.sin(raan_a)
-    ci, si = np.cos(i_a), np.sin(i_a)
-    cw, sw = np.cos(argp_a), np.sin(argp_a)
-    return np.stack(
-        [
-            np.stack([co * cw - so * sw * ci, -co * sw - so * cw * ci, so * si], axis=-1),
-            np.stack([so * cw + co * sw * ci, -so * sw + co * cw * ci, -co * si], axis=-1),
-            np.stack([sw * si, cw * si, ci], axis=-1),
-        ],
-        axis=-2,
-    )
+    angles = np.broadcast_arrays(finite_array("raan", raan), finite_array("i", i), finite_array("argp", argp))
+    shape = angles[0].shape
+    packed = np.stack([np.ravel(x) for x in angles], axis=-1)
+    out = np.empty((packed.shape[0], 3, 3))
+    rot313_many(packed, out)
+    return out.reshape((*shape, 3, 3))
 
 
 __all__ = ["local_orbital_matrix", "lvlh_matrix", "rot313", "rtn_matrix"]
