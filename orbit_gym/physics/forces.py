@@ -41,6 +41,47 @@ N_PARAMS = 5
 
 
 @njit(cache=True, error_model="numpy", inline="always")
+def drag_terms(
+    x: float,
+    y: float,
+    z: float,
+    vx: float,
+    vy: float,
+    vz: float,
+    r: float,
+    re: float,
+    bc: float,
+    w: float,
+    table: NDArray[np.float64],
+    rho_scale: float,
+) -> tuple[float, float, float, float]:
+    """(c, v_rel) with the drag acceleration c * v_rel [m/s^2]: c = -1/2 rho B |v_rel| [1/s].
+
+    v_rel = v - omega x r [m/s], omega = (0, 0, w) [rad/s]; rho at altitude r - re [m].
+    """
+    ux = vx + w * y
+    uy = vy - w * x
+    uz = vz
+    c = -0.5 * rho_scale * density_kernel(r - re, table) * bc * math.sqrt(ux * ux + uy * uy + uz * uz)
+    return c, ux, uy, uz
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def drag_along_velocity(
+    y: NDArray[np.float64], re: float, bc: float, w: float, table: NDArray[np.float64], rho_scale: float
+) -> float:
+    """Drag deceleration along the velocity [m/s^2], -a_drag . v/|v| = 1/2 rho B |v_rel| (v_rel . v/|v|).
+
+    The thrust along v that cancels drag's work on the orbit: its integral is
+    the delta-v a perfect along-track station keeper must spend.
+    """
+    x, yy, z, vx, vy, vz = y[0], y[1], y[2], y[3], y[4], y[5]
+    r = math.sqrt(x * x + yy * yy + z * z)
+    c, ux, uy, uz = drag_terms(x, yy, z, vx, vy, vz, r, re, bc, w, table, rho_scale)
+    return -c * (ux * vx + uy * vy + uz * vz) / math.sqrt(vx * vx + vy * vy + vz * vz)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
 def acceleration(
     x: float,
     y: float,
@@ -85,10 +126,7 @@ def acceleration(
         az += f * z * (q - 3.0)
 
     if bc > 0.0:
-        ux = vx + w * y  # v_rel = v - omega x r, omega = (0, 0, w)
-        uy = vy - w * x
-        uz = vz
-        c = -0.5 * rho_scale * density_kernel(r - re, table) * bc * math.sqrt(ux * ux + uy * uy + uz * uz)
+        c, ux, uy, uz = drag_terms(x, y, z, vx, vy, vz, r, re, bc, w, table, rho_scale)
         ax += c * ux
         ay += c * uy
         az += c * uz
@@ -143,18 +181,27 @@ def accelerations(
     return out
 
 
-@njit(cache=True)
-def j2_energy(y: NDArray[np.float64], mu: float, re: float, j2: float) -> float:
-    """Specific energy including the J2 potential [m^2/s^2], conserved under two-body + J2.
+@njit(cache=True, error_model="numpy", inline="always")
+def j2_potential(x: float, y: float, z: float, mu: float, re: float, j2: float) -> float:
+    """Gravitational potential energy per unit mass with J2 [m^2/s^2].
 
-    E = v^2/2 - mu/r + mu J2 R^2 (3 z^2/r^2 - 1) / (2 r^3)
-    (Vallado Eq. 8-18 with the zonal potential truncated at J2; PHYSICS.md).
+    U = -mu/r + mu J2 R^2 (3 z^2/r^2 - 1) / (2 r^3) (Vallado Eq. 8-18 truncated at J2; PHYSICS.md).
     """
-    x, yy, z = y[0], y[1], y[2]
-    r2 = x * x + yy * yy + z * z
+    r2 = x * x + y * y + z * z
     r = math.sqrt(r2)
-    v2 = y[3] * y[3] + y[4] * y[4] + y[5] * y[5]
-    return 0.5 * v2 - mu / r + mu * j2 * re * re * (3.0 * z * z / r2 - 1.0) / (2.0 * r2 * r)
+    return -mu / r + mu * j2 * re * re * (3.0 * z * z / r2 - 1.0) / (2.0 * r2 * r)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def j2_energy(y: NDArray[np.float64], mu: float, re: float, j2: float) -> float:
+    """Specific energy v^2/2 + U_J2 [m^2/s^2] of state `y`, conserved under two-body + J2 (PHYSICS.md)."""
+    return 0.5 * (y[3] * y[3] + y[4] * y[4] + y[5] * y[5]) + j2_potential(y[0], y[1], y[2], mu, re, j2)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def energy_sma(y: NDArray[np.float64], mu: float, re: float, j2: float) -> float:
+    """Energy-based semi-major axis a_E = -mu / (2 E_J2) [m] of state `y` (6,)."""
+    return -mu / (2.0 * j2_energy(y, mu, re, j2))
 
 
 @njit(cache=True)
@@ -162,7 +209,7 @@ def energy_sma_many(states: NDArray[np.float64], mu: float, re: float, j2: float
     """Energy-based semi-major axis a_E = -mu / (2 E_J2) [m] of states (N, 6)."""
     out = np.empty(states.shape[0])
     for i in range(states.shape[0]):
-        out[i] = -mu / (2.0 * j2_energy(states[i], mu, re, j2))
+        out[i] = energy_sma(states[i], mu, re, j2)
     return out
 
 
@@ -175,7 +222,11 @@ __all__ = [
     "P_RE",
     "acceleration",
     "accelerations",
+    "drag_along_velocity",
+    "drag_terms",
+    "energy_sma",
     "energy_sma_many",
     "j2_energy",
+    "j2_potential",
     "unpack",
 ]

@@ -185,6 +185,30 @@ def _dop853(y, n_steps, h, fm, table, rho_scale, t0, t1, t2, rtn):  # type: igno
 
 
 @njit(cache=True, error_model="numpy")
+def integrate(
+    y: NDArray[np.float64],
+    n_steps: int,
+    h: float,
+    method: int,
+    fm: tuple[float, float, float, float, float],
+    table: NDArray[np.float64],
+    rho_scale: float,
+    t0: float,
+    t1: float,
+    t2: float,
+    thrust_rtn: bool,
+) -> None:
+    """Advance state `y` (6,) [m, m/s] in place by `n_steps` steps of `h` [s].
+
+    `fm` = (mu, c_j2, R, B, omega) as `forces.unpack` gives it; thrust (t0, t1, t2) [m/s^2].
+    """
+    if method == RK4:
+        _rk4(y, n_steps, h, fm, table, rho_scale, t0, t1, t2, thrust_rtn)
+    else:
+        _dop853(y, n_steps, h, fm, table, rho_scale, t0, t1, t2, thrust_rtn)
+
+
+@njit(cache=True, error_model="numpy")
 def integrate_one(
     y: NDArray[np.float64],
     n_steps: int,
@@ -196,12 +220,8 @@ def integrate_one(
     thrust: NDArray[np.float64],
     thrust_rtn: bool,
 ) -> None:
-    """Advance state `y` (6,) [m, m/s] in place by `n_steps` steps of `h` [s]."""
-    fm = unpack(params)
-    if method == RK4:
-        _rk4(y, n_steps, h, fm, table, rho_scale, thrust[0], thrust[1], thrust[2], thrust_rtn)
-    else:
-        _dop853(y, n_steps, h, fm, table, rho_scale, thrust[0], thrust[1], thrust[2], thrust_rtn)
+    """`integrate` with a packed parameter vector and a thrust array (3,)."""
+    integrate(y, n_steps, h, method, unpack(params), table, rho_scale, thrust[0], thrust[1], thrust[2], thrust_rtn)
 
 
 PARALLEL_MIN_BATCH = 64
@@ -234,4 +254,4 @@ def integrate_batch(
             integrate_one(states[i], n_steps, h, method, params, table, rho_scale[i], thrust[i], thrust_rtn)
 
 
-__all__ = ["DOP853", "METHODS", "ORDER", "PARALLEL_MIN_BATCH", "RK4", "integrate_batch", "integrate_one"]
+__all__ = ["DOP853", "METHODS", "ORDER", "PARALLEL_MIN_BATCH", "RK4", "integrate", "integrate_batch", "integrate_one"]
