@@ -1,9 +1,16 @@
 """orbit_gym: a Gymnasium environment for keeping a low-Earth-orbit satellite on its orbit.
 
-`orbit_gym.physics` is the propagator (numpy + numba only). Importing this
-package must stay light: it imports neither gymnasium nor torch by itself.
+`import orbit_gym` registers `OrbitKeep-v0` with gymnasium (as soon as
+gymnasium is imported: this package does not import it itself, so
+`orbit_gym.physics`, numpy + numba only, stays light).
 """
 
 from __future__ import annotations
 
+from ._registration import ENV_ID, register_when_gymnasium_loads
+
 __version__ = "0.1.0"
+
+register_when_gymnasium_loads()
+
+__all__ = ["ENV_ID", "__version__"]

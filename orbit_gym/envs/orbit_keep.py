@@ -1,0 +1,250 @@
+"""OrbitKeepEnv: station keeping of a low-Earth-orbit satellite against drag, with J2."""
+
+from __future__ import annotations
+
+from typing import Any, SupportsFloat
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+from numpy.typing import NDArray
+
+from .config import OrbitKeepConfig
+from .kernel import (
+    C_DT,
+    C_HORIZON,
+    C_SMA_OBS_MAX,
+    ECC_OBS_MAX,
+    I_REWARD,
+    I_TERMINATED,
+    INFO_KEYS,
+    N_INFO,
+    N_OBS,
+    N_SIM,
+    OK,
+    RATE_OBS_MAX,
+    S_LAST,
+    pack_config,
+    reset_one,
+    step_one,
+)
+from .scenario import draw_scenario
+
+_N_KEYS = len(INFO_KEYS)
+_IN_BAND = INFO_KEYS.index("in_band")
+
+
+def observation_bounds(cfg: NDArray[np.float64]) -> tuple[NDArray[np.float32], NDArray[np.float32]]:
+    """(low, high) of the observation Box for a packed config."""
+    box = cfg[C_SMA_OBS_MAX]
+    low = np.array([-box, -RATE_OBS_MAX, 0.0, -1.0, -1.0, 0.0, 0.0, -1.0, -1.0, -1.0], dtype=np.float32)
+    high = np.array([box, RATE_OBS_MAX, ECC_OBS_MAX, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0], dtype=np.float32)
+    return low, high
+
+
+class OrbitKeepEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
+    """
+    ## Description
+
+    A small satellite on a low Earth orbit loses altitude to atmospheric drag;
+    its electric thruster can give it back. Keep the orbit's semi-major axis
+    inside a station-keeping band around the target for ten days while
+    spending as little delta-v as possible. The physics is `orbit_gym.physics`:
+    Cowell propagation of two-body gravity + J2 + drag in an exponential-layer
+    atmosphere (Vallado, *Fundamentals of Astrodynamics and Applications*,
+    Table 8-4) that co-rotates with the Earth, with fixed-step DOP853 at
+    200 s (~4 mm a day). Solar activity is unknown to the agent: each
+    episode scales the density by a random factor in [0.3, 3].
+
+    **Tracked quantity.** The osculating semi-major axis swings by ~12 km
+    twice an orbit under J2, which would drown a 500 m band. The env tracks
+    the *energy-based* semi-major axis a_E = -mu / (2E), E = v^2/2 - mu/r +
+    mu J2 R^2 (3 z^2/r^2 - 1) / (2 r^3): the energy including the J2
+    potential is exactly conserved by gravity, so a_E moves only under drag
+    and thrust. `info["sma_error_m"]` is a_E minus the target
+    (R_EARTH + target_altitude_km).
+
+    ## Action Space
+
+    `Box(-1, 1, (3,), float32)`: the thrust command in the satellite's RTN
+    frame (R radial, T = N x R along-track, N orbit normal) as a fraction of
+    `max_thrust_n`, held for the decision interval while the frame turns with
+    the orbit. Each axis is clipped to [-1, 1], then the vector's norm is
+    limited to 1 (one thruster that can point anywhere): thrust magnitude
+    = min(|a|, 1) * max_thrust_n. Propellant falls by the rocket equation
+    (m_dot = -F / (Isp g0)); when it runs out within a step the thrust is cut
+    to what is left, and with none left thrust is zero. NaN or inf, or a shape
+    other than (3,), raises ValueError and leaves the state unchanged.
+
+    | Num | Action | Min | Max | Unit |
+    |-----|--------|-----|-----|------|
+    | 0 | radial thrust | -1 | 1 | fraction of max_thrust_n |
+    | 1 | along-track thrust | -1 | 1 | fraction of max_thrust_n |
+    | 2 | normal thrust | -1 | 1 | fraction of max_thrust_n |
+
+    ## Observation Space
+
+    `Box(low, high, (10,), float32)`, every entry scaled to order one and
+    clipped to its bounds:
+
+    | Num | Observation | Min | Max | Unit |
+    |-----|-------------|-----|-----|------|
+    | 0 | tracked sma error a_E - a_target | -(box_multiple+1) | box_multiple+1 | band_m |
+    | 1 | its change over the last decision interval | -2 | 2 | sma gain of a full-thrust step (~105 m) |
+    | 2 | osculating eccentricity (carries J2's short-period ripple, ~1e-3) | 0 | 10 | 1e-3 |
+    | 3 | sin of the argument of latitude | -1 | 1 | - |
+    | 4 | cos of the argument of latitude | -1 | 1 | - |
+    | 5 | propellant left | 0 | 1 | fraction of propellant_kg |
+    | 6 | time left in the episode | 0 | 1 | fraction of the episode |
+    | 7-9 | thrust applied in the last step (R, T, N) | -1 | 1 | fraction of max_thrust_n |
+
+    Entry 1 with entries 7-9 lets a policy separate its own effect from
+    drag's. Time left is measured against the TimeLimit's `max_episode_steps`
+    when the env comes from `gym.make`, else against `episode_days`.
+
+    ## Rewards
+
+    A sum of named terms, each in `info` (weights are constructor kwargs):
+
+    - `reward_in_band` = `reward_in_band` (1.0) while |sma error| <= band_m, else 0;
+    - `reward_tracking` = -`reward_tracking` (0.5) * (sma error / band_m)^2;
+    - `reward_propellant` = -`reward_propellant` (2.0) * step delta-v / delta-v of
+      one step at full thrust;
+    - `reward_terminal` = -`terminal_penalty` (100) on the step that terminates.
+
+    Holding the band is worth ~1 a step, so spending what drag takes (~6 % of
+    full thrust at nominal density, ~0.12 a step) always pays; every m/s
+    beyond that, or thrust in a useless direction, costs. The best policy
+    stays centred in the band with the least delta-v.
+
+    ## Starting State
+
+    A near-circular orbit at `target_inclination_deg` whose tracked sma is the
+    target plus an offset uniform in +-`initial_offset_fraction` * band_m,
+    with eccentricity uniform in [0, `eccentricity_max`], argument of latitude,
+    RAAN and argument of perigee uniform in [0, 2 pi), and a density scale
+    log-uniform in `density_scale_range`; mass `wet_mass_kg`. All draws come
+    from the env's `np_random`. `reset(options=...)` pins any of them:
+    `density_scale`, `sma_offset_m`, `argument_of_latitude_rad`, `raan_rad`,
+    `eccentricity`, `argp_rad`.
+
+    ## Episode End
+
+    - Terminated: |sma error| > `box_multiple` * band_m (the outer box, 1.5 km
+      by default), or altitude below `reentry_altitude_km`.
+    - Truncated: by the TimeLimit of `gym.make` after 1440 steps (10 days of
+      10-minute decisions); the env never truncates by itself.
+
+    ## Arguments
+
+    `gym.make("OrbitKeep-v0", render_mode=None, **kwargs)`; every kwarg is a
+    field of `OrbitKeepConfig` (units in the names):
+
+    | Argument | Default | Unit | Meaning |
+    |---|---|---|---|
+    | j2, drag, rotating_atmosphere | True | - | force-model switches |
+    | atmosphere | "piecewise" | - | "piecewise" (Vallado Table 8-4) or "exponential" (fitted at the target) |
+    | wet_mass_kg | 100 | kg | mass at the start, propellant included |
+    | propellant_kg | 5 | kg | propellant at the start |
+    | drag_area_m2, drag_coefficient | 1.0, 2.2 | m^2, - | C_D A / m = 0.022 m^2/kg |
+    | max_thrust_n, isp_s | 0.01, 1500 | N, s | electric thruster |
+    | target_altitude_km, target_inclination_deg | 350, 51.6 | km, deg | target orbit |
+    | band_m, box_multiple | 500, 3 | m, - | band half-width; termination at box_multiple bands |
+    | reentry_altitude_km | 120 | km | termination floor |
+    | decision_interval_s, integrator_step_s, integrator | 600, 200, "dop853" | s, s, - | time stepping |
+    | episode_days | 10 | days | horizon of the time-left entry without a TimeLimit |
+    | reward_in_band, reward_tracking, reward_propellant, terminal_penalty | 1, 0.5, 2, 100 | - | reward weights |
+    | density_scale_range | (0.3, 3.0) | - | solar-activity randomisation |
+    | initial_offset_fraction, eccentricity_max, randomize_phase | 0.5, 5e-4, True | -, -, - | start randomisation |
+
+    Invalid values raise ValueError at construction naming the parameter and
+    its valid range. `render_mode` is "rgb_array" (the orbit, the tracked error
+    against the band, delta-v spent against drag delta-v) or "human".
+
+    ## Version History
+
+    - v0: initial version.
+    """
+
+    metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 30}  # noqa: RUF012 (gymnasium's convention)
+
+    def __init__(self, render_mode: str | None = None, **kwargs: Any) -> None:
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(
+                f"render_mode: must be None or one of {self.metadata['render_modes']} (got {render_mode!r})"
+            )
+        self.render_mode = render_mode
+        self.config = OrbitKeepConfig.from_kwargs(**kwargs)
+        self._cfg, self._table = pack_config(self.config)
+        self.action_space = spaces.Box(-1.0, 1.0, (3,), np.float32)
+        low, high = observation_bounds(self._cfg)
+        self.observation_space = spaces.Box(low, high, dtype=np.float32)
+        self._sim = np.zeros(N_SIM)
+        self._obs = np.zeros(N_OBS, dtype=np.float32)
+        self._info = np.zeros(N_INFO)
+        self._has_reset = False
+        self._history: list[NDArray[np.float64]] = []
+        self._renderer: Any = None
+
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[NDArray[np.float32], dict[str, Any]]:
+        super().reset(seed=seed)
+        spec = self.spec
+        steps = spec.max_episode_steps if spec is not None else None
+        self._cfg[C_HORIZON] = steps * self._cfg[C_DT] if steps else self.config.episode_days * 86400.0
+        draws = draw_scenario(self.np_random, self.config, options)
+        reset_one(self._sim, self._cfg, draws, self._obs, self._info)
+        self._has_reset = True
+        if self.render_mode is not None:
+            self._history = [self._record()]
+        if self.render_mode == "human":
+            self.render()
+        return self._obs.copy(), self._info_dict()
+
+    def step(self, action: Any) -> tuple[NDArray[np.float32], SupportsFloat, bool, bool, dict[str, Any]]:
+        if not self._has_reset:
+            raise gym.error.ResetNeeded("Call reset() before step().")
+        act = np.asarray(action, dtype=np.float64)
+        if act.shape != (3,):
+            raise ValueError(f"action: expected shape (3,) (RTN thrust fractions), got {act.shape}")
+        if step_one(self._sim, act, self._cfg, self._table, self._obs, self._info) != OK:
+            raise ValueError(f"action: must be finite, got {action!r}; the state is unchanged")
+        if self.render_mode is not None:
+            self._history.append(self._record())
+            if self.render_mode == "human":
+                self.render()
+        return self._obs.copy(), float(self._info[I_REWARD]), bool(self._info[I_TERMINATED]), False, self._info_dict()
+
+    def _info_dict(self) -> dict[str, Any]:
+        info = dict(zip(INFO_KEYS, self._info[:_N_KEYS].tolist(), strict=True))
+        info["in_band"] = info["in_band"] > 0.5
+        return info
+
+    def _record(self) -> NDArray[np.float64]:
+        """What the renderer draws: time, sma error, delta-v, drag delta-v, position, applied thrust."""
+        i = self._info
+        return np.concatenate(([i[6], i[0], i[3], i[4]], self._sim[0:3], self._sim[S_LAST : S_LAST + 3]))
+
+    def render(self) -> NDArray[np.uint8] | None:
+        if self.render_mode is None:
+            gym.logger.warn("render() called without a render_mode; pass render_mode='rgb_array' or 'human'.")
+            return None
+        if not self._history:
+            raise gym.error.ResetNeeded("Call reset() before render().")
+        from orbit_gym.render import Renderer  # matplotlib is imported only here
+
+        if self._renderer is None:
+            self._renderer = Renderer(self.config.band_m, self.config.box_multiple, human=self.render_mode == "human")
+        frame = self._renderer.draw(np.asarray(self._history))
+        return frame if self.render_mode == "rgb_array" else None
+
+    def close(self) -> None:
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
+
+    def __getstate__(self) -> dict[str, Any]:
+        state = self.__dict__.copy()
+        state["_renderer"] = None  # matplotlib figures do not pickle; a new one is made on demand
+        return state

@@ -1,0 +1,41 @@
+"""Shared helpers for the env tests."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+import orbit_gym  # noqa: F401  (registers OrbitKeep-v0)
+
+CONTRACT_INFO_KEYS = (
+    "sma_error_m",
+    "altitude_m",
+    "in_band",
+    "delta_v_mps",
+    "drag_delta_v_mps",
+    "propellant_kg",
+    "sim_time_s",
+)
+NOMINAL = {"density_scale": 1.0, "sma_offset_m": 0.0, "eccentricity": 0.0}
+ZERO = np.zeros(3, dtype=np.float32)
+
+
+def make(**kwargs: Any) -> gym.Env:
+    return gym.make("OrbitKeep-v0", **kwargs)
+
+
+def rollout(env: gym.Env, actions: np.ndarray, seed: int) -> tuple[np.ndarray, np.ndarray, list[dict[str, Any]]]:
+    """Observations (including the reset one), rewards and infos of `actions` from reset(seed)."""
+    obs, info = env.reset(seed=seed)
+    observations, rewards, infos = [obs], [], [info]
+    for a in actions:
+        obs, reward, terminated, truncated, info = env.step(a)
+        observations.append(obs)
+        rewards.append(reward)
+        infos.append(info)
+        if terminated or truncated:
+            obs, info = env.reset()
+            observations.append(obs)
+    return np.array(observations), np.array(rewards), infos
