@@ -98,7 +98,7 @@ def main() -> None:
     )
     print("|---|---|---|---|---|---|")
     errors: dict[tuple[str, float], float] = {}
-    grid = (("rk4", (5.0, 10.0, 20.0, 30.0, 60.0), 4), ("dop853", (60.0, 120.0, 180.0, 240.0, 300.0), 12))
+    grid = (("rk4", (5.0, 10.0, 20.0, 30.0, 60.0), 4), ("dop853", (60.0, 120.0, 180.0, 200.0, 240.0, 300.0), 12))
     for method, steps, evals in grid:
         for step in steps:
             out = propagate(state, DAY, fm, method=method, step=step)

@@ -18,10 +18,13 @@ def test_ci_runs_the_readme_commands() -> None:
 
 
 def test_quick_start_runs() -> None:
-    block = re.search(r"## Quick start\n.*?```python\n(.*?)```", README, re.S)
-    assert block is not None
+    quick_start = README.split("## Quick start\n", 1)[1].split("\n## ", 1)[0]
+    env_block, physics_block = re.findall(r"```python\n(.*?)```", quick_start, re.S)
     namespace: dict[str, object] = {}
-    exec(compile(block.group(1), "README.md", "exec"), namespace)
+    exec(compile(env_block, "README.md", "exec"), namespace)
+    assert namespace["info"]["in_band"]  # type: ignore[index]
+    namespace = {}
+    exec(compile(physics_block, "README.md", "exec"), namespace)
     decay = namespace["model"].energy_sma(namespace["state"]) - namespace["model"].energy_sma(namespace["day"])  # type: ignore[attr-defined]
     assert 300.0 < decay < 500.0  # the README says ~390 m
     assert namespace["raised"].shape == (1000, 6)  # type: ignore[attr-defined]

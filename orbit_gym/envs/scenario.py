@@ -32,16 +32,15 @@ def draw_scenario(
     pinning one value leaves the others as they would have been.
     """
     lo, hi = config.density_scale_range
-    band = config.band_m
+    u = rng.random(N_DRAWS)  # one call: a reset costs microseconds, and each generator call ~1 us
     draws = np.empty(N_DRAWS)
-    draws[D_RHO] = math.exp(rng.uniform(math.log(lo), math.log(hi)))
-    draws[D_OFFSET] = rng.uniform(-1.0, 1.0) * config.initial_offset_fraction * band
-    phases = rng.uniform(0.0, 2.0 * math.pi, 3)
-    draws[D_ECC] = rng.uniform(0.0, 1.0) * config.eccentricity_max
-    if config.randomize_phase:
-        draws[D_ARG_LAT], draws[D_RAAN], draws[D_ARGP] = phases
-    else:
-        draws[D_ARG_LAT] = draws[D_RAAN] = draws[D_ARGP] = 0.0
+    draws[D_RHO] = lo * (hi / lo) ** u[0]  # log-uniform in [lo, hi]
+    draws[D_OFFSET] = (2.0 * u[1] - 1.0) * config.initial_offset_fraction * config.band_m
+    draws[D_ECC] = u[2] * config.eccentricity_max
+    phase = 2.0 * math.pi if config.randomize_phase else 0.0
+    draws[D_ARG_LAT] = phase * u[3]
+    draws[D_RAAN] = phase * u[4]
+    draws[D_ARGP] = phase * u[5]
     for key, value in (options or {}).items():
         if key not in RESET_OPTIONS:
             raise ValueError(f"options: unknown key {key!r}; valid: {', '.join(RESET_OPTIONS)}")

@@ -23,17 +23,24 @@ def _run(env, action_fn, options=None, steps=STEPS, seed=0):  # type: ignore[no-
     return infos, False, False, steps
 
 
-def test_uncontrolled_decay_matches_the_analytic_rate_and_leaves_the_band() -> None:
-    # da/dt = -rho B sqrt(mu a) (PHYSICS.md), for the formula's non-rotating air.
-    env = make(rotating_atmosphere=False)
-    infos, terminated, truncated, steps = _run(env, lambda o, i: ZERO, options=NOMINAL, steps=72)  # 12 hours
-    a_target = R_EARTH + 350e3
-    sma = np.array([i["sma_error_m"] for i in infos]) + a_target
+def _decay_rate(env) -> tuple[float, float]:  # type: ignore[no-untyped-def]
+    """(measured d a_E / dt, analytic -rho B sqrt(mu a)) [m/s] over 12 coasting hours at nominal density."""
+    infos, *_ = _run(env, lambda o, i: ZERO, options=NOMINAL, steps=72)
+    sma = np.array([i["sma_error_m"] for i in infos]) + R_EARTH + 350e3
     t = np.array([i["sim_time_s"] for i in infos])
-    measured = np.polyfit(t, sma, 1)[0]
     bc = 2.2 * 1.0 / 100.0
     analytic = -PiecewiseExponential().density(sma.mean() - R_EARTH) * bc * math.sqrt(MU_EARTH * sma.mean())
+    return float(np.polyfit(t, sma, 1)[0]), float(analytic)
+
+
+def test_uncontrolled_decay_matches_the_analytic_rate_and_leaves_the_band() -> None:
+    # da/dt = -rho B sqrt(mu a) (PHYSICS.md) assumes still air: there the env agrees to < 1 %.
+    measured, analytic = _decay_rate(make(rotating_atmosphere=False))
+    assert measured == pytest.approx(analytic, rel=0.02)
+    # The default co-rotating air blows along with a prograde orbit and slows the decay by ~7 % at 51.6 deg.
+    measured, analytic = _decay_rate(make())
     assert measured == pytest.approx(analytic, rel=0.10)
+    assert measured > analytic
     # Left alone, the orbit leaves the band long before the 10-day limit: control is needed.
     env = make()
     infos, terminated, truncated, steps = _run(env, lambda o, i: ZERO, options=NOMINAL)
