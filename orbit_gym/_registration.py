@@ -30,6 +30,7 @@ def register_envs() -> None:
         register(
             id=ENV_ID,
             entry_point="orbit_gym.envs.orbit_keep:OrbitKeepEnv",
+            vector_entry_point="orbit_gym.envs.orbit_keep_vector:OrbitKeepVectorEnv",
             max_episode_steps=MAX_EPISODE_STEPS,
         )
 

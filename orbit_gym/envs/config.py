@@ -70,7 +70,7 @@ class OrbitKeepConfig:
     integrator: str = "dop853"
     """'dop853' or 'rk4'"""
     episode_days: float = 10.0
-    """episode length for the time-left observation when no TimeLimit sets it [days]"""
+    """episode length behind the time-left observation [days] (10 days = the registered 1440 steps)"""
 
     # reward weights
     reward_in_band: float = 1.0

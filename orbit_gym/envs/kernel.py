@@ -13,7 +13,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 from numpy.typing import NDArray
 
 from orbit_gym.physics import G0, J2_EARTH, MU_EARTH, OMEGA_EARTH, R_EARTH, Exponential, PiecewiseExponential
@@ -290,3 +290,47 @@ def step_one(
     info[I_REWARD] = info[I_R_IN] + info[I_R_TRACK] + info[I_R_PROP] + info[I_R_TERM]
     info[I_TERMINATED] = 1.0 if terminated else 0.0
     return OK
+
+
+PARALLEL_MIN_ENVS = 64
+"""Batches at least this large are spread over numba's threads."""
+
+
+@njit(cache=True, parallel=True)
+def step_batch(
+    sim: NDArray[np.float64],
+    actions: NDArray[np.float64],
+    active: NDArray[np.bool_],
+    cfg: NDArray[np.float64],
+    table: NDArray[np.float64],
+    obs: NDArray[np.float32],
+    info: NDArray[np.float64],
+) -> None:
+    """`step_one` on every row with `active[i]` (actions checked finite by the caller).
+
+    Rows are independent, so results depend neither on N nor on the thread count.
+    """
+    n = sim.shape[0]
+    if n < PARALLEL_MIN_ENVS:
+        for i in range(n):
+            if active[i]:
+                step_one(sim[i], actions[i], cfg, table, obs[i], info[i])
+    else:
+        for i in prange(n):
+            if active[i]:
+                step_one(sim[i], actions[i], cfg, table, obs[i], info[i])
+
+
+@njit(cache=True)
+def reset_rows(
+    sim: NDArray[np.float64],
+    rows: NDArray[np.int64],
+    cfg: NDArray[np.float64],
+    draws: NDArray[np.float64],
+    obs: NDArray[np.float32],
+    info: NDArray[np.float64],
+) -> None:
+    """`reset_one` on sim[rows[k]] with draws[k]."""
+    for k in range(rows.shape[0]):
+        i = rows[k]
+        reset_one(sim[i], cfg, draws[k], obs[i], info[i])

@@ -11,12 +11,14 @@ from numpy.typing import NDArray
 
 from .config import OrbitKeepConfig
 from .kernel import (
-    C_DT,
-    C_HORIZON,
     C_SMA_OBS_MAX,
     ECC_OBS_MAX,
+    I_DRAG_DV,
+    I_DV,
     I_REWARD,
+    I_SMA,
     I_TERMINATED,
+    I_TIME,
     INFO_KEYS,
     N_INFO,
     N_OBS,
@@ -32,6 +34,13 @@ from .scenario import draw_scenario
 
 _N_KEYS = len(INFO_KEYS)
 _IN_BAND = INFO_KEYS.index("in_band")
+
+
+def history_record(sim: NDArray[np.float64], info: NDArray[np.float64]) -> NDArray[np.float64]:
+    """One row of what the renderer draws: time, sma error, delta-v, drag delta-v, position, applied thrust."""
+    return np.concatenate(
+        ([info[I_TIME], info[I_SMA], info[I_DV], info[I_DRAG_DV]], sim[0:3], sim[S_LAST : S_LAST + 3])
+    )
 
 
 def observation_bounds(cfg: NDArray[np.float64]) -> tuple[NDArray[np.float32], NDArray[np.float32]]:
@@ -99,8 +108,9 @@ class OrbitKeepEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
     | 7-9 | thrust applied in the last step (R, T, N) | -1 | 1 | fraction of max_thrust_n |
 
     Entry 1 with entries 7-9 lets a policy separate its own effect from
-    drag's. Time left is measured against the TimeLimit's `max_episode_steps`
-    when the env comes from `gym.make`, else against `episode_days`.
+    drag's. Time left is measured against `episode_days` (10 days: the
+    registered 1440 steps); the env cannot see the TimeLimit around it, so
+    when you change `max_episode_steps`, pass the matching `episode_days`.
 
     ## Rewards
 
@@ -152,7 +162,7 @@ class OrbitKeepEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
     | band_m, box_multiple | 500, 3 | m, - | band half-width; termination at box_multiple bands |
     | reentry_altitude_km | 120 | km | termination floor |
     | decision_interval_s, integrator_step_s, integrator | 600, 200, "dop853" | s, s, - | time stepping |
-    | episode_days | 10 | days | horizon of the time-left entry without a TimeLimit |
+    | episode_days | 10 | days | horizon of the time-left entry (match it to max_episode_steps) |
     | reward_in_band, reward_tracking, reward_propellant, terminal_penalty | 1, 0.5, 2, 100 | - | reward weights |
     | density_scale_range | (0.3, 3.0) | - | solar-activity randomisation |
     | initial_offset_fraction, eccentricity_max, randomize_phase | 0.5, 5e-4, True | -, -, - | start randomisation |
@@ -190,9 +200,6 @@ class OrbitKeepEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[NDArray[np.float32], dict[str, Any]]:
         super().reset(seed=seed)
-        spec = self.spec
-        steps = spec.max_episode_steps if spec is not None else None
-        self._cfg[C_HORIZON] = steps * self._cfg[C_DT] if steps else self.config.episode_days * 86400.0
         draws = draw_scenario(self.np_random, self.config, options)
         reset_one(self._sim, self._cfg, draws, self._obs, self._info)
         self._has_reset = True
@@ -222,9 +229,7 @@ class OrbitKeepEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         return info
 
     def _record(self) -> NDArray[np.float64]:
-        """What the renderer draws: time, sma error, delta-v, drag delta-v, position, applied thrust."""
-        i = self._info
-        return np.concatenate(([i[6], i[0], i[3], i[4]], self._sim[0:3], self._sim[S_LAST : S_LAST + 3]))
+        return history_record(self._sim, self._info)
 
     def render(self) -> NDArray[np.uint8] | None:
         if self.render_mode is None:

@@ -1,0 +1,230 @@
+"""OrbitKeepVectorEnv: N OrbitKeep satellites stepped by one batched kernel call."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+from gymnasium import spaces
+from gymnasium.utils import seeding
+from gymnasium.vector import AutoresetMode, VectorEnv
+from gymnasium.vector.utils import batch_space
+from numpy.typing import NDArray
+
+from .config import OrbitKeepConfig
+from .kernel import (
+    C_DT,
+    I_REWARD,
+    I_TERMINATED,
+    INFO_KEYS,
+    N_DRAWS,
+    N_INFO,
+    N_OBS,
+    N_SIM,
+    pack_config,
+    reset_rows,
+    step_batch,
+)
+from .orbit_keep import history_record, observation_bounds
+from .scenario import draw_scenario
+
+_IN_BAND = INFO_KEYS.index("in_band")
+
+
+class OrbitKeepVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDArray[Any]]):
+    """`num_envs` independent OrbitKeep-v0 satellites in one batched numba kernel.
+
+    Sub-env i behaves exactly as `gym.make("OrbitKeep-v0", max_episode_steps=...)`
+    seeded with `seed + i` (the convention of Gymnasium's `SyncVectorEnv` and
+    SB3's `DummyVecEnv`): same kernels, same draws from its own generator, same
+    observations, rewards, terminations and truncations, bit for bit.
+
+    Args:
+        num_envs: number of satellites (>= 1).
+        max_episode_steps: truncation horizon; None means episode_days /
+            decision_interval_s (1440 steps at the defaults, as registered).
+            As in the single env, the time-left observation follows episode_days.
+        autoreset_mode: `AutoresetMode.NEXT_STEP` (default: a finished sub-env
+            is reset on the next `step`, whose action for it is ignored) or
+            `AutoresetMode.SAME_STEP` (reset at once; `infos["final_obs"]` and
+            `infos["final_info"]` hold the last observation and info).
+        render_mode: None or "rgb_array" (`render()` returns one frame per sub-env).
+        **kwargs: the scenario parameters of `OrbitKeepConfig`, as for the single env.
+
+    Infos are a dict of arrays with `_key` masks, as Gymnasium's vector envs give them.
+    """
+
+    metadata: dict[str, Any] = {"render_modes": ["rgb_array"], "autoreset_mode": AutoresetMode.NEXT_STEP}  # noqa: RUF012
+
+    def __init__(
+        self,
+        num_envs: int = 1,
+        *,
+        max_episode_steps: int | None = None,
+        autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
+        render_mode: str | None = None,
+        **kwargs: Any,
+    ) -> None:
+        if not _is_count(num_envs):
+            raise ValueError(f"num_envs: must be an integer >= 1 (got {num_envs!r})")
+        mode = _autoreset_mode(autoreset_mode)
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(f"render_mode: must be None or 'rgb_array' for the vector env (got {render_mode!r})")
+        self.config = OrbitKeepConfig.from_kwargs(**kwargs)
+        self._cfg, self._table = pack_config(self.config)
+        dt = self._cfg[C_DT]
+        if max_episode_steps is None:
+            max_episode_steps = round(self.config.episode_days * 86400.0 / dt)
+        if (
+            isinstance(max_episode_steps, bool)
+            or not isinstance(max_episode_steps, int | np.integer)
+            or max_episode_steps < 1
+        ):
+            raise ValueError(f"max_episode_steps: must be an integer >= 1 (got {max_episode_steps!r})")
+        self.max_episode_steps = int(max_episode_steps)
+
+        n = int(num_envs)
+        self.num_envs = n
+        self.render_mode = render_mode
+        self.metadata = {**type(self).metadata, "autoreset_mode": mode}
+        self.autoreset_mode = mode
+        self.single_action_space = spaces.Box(-1.0, 1.0, (3,), np.float32)
+        low, high = observation_bounds(self._cfg)
+        self.single_observation_space = spaces.Box(low, high, dtype=np.float32)
+        self.action_space = batch_space(self.single_action_space, n)
+        self.observation_space = batch_space(self.single_observation_space, n)
+
+        self._sim = np.zeros((n, N_SIM))
+        self._obs = np.zeros((n, N_OBS), dtype=np.float32)
+        self._info = np.zeros((n, N_INFO))
+        self._steps = np.zeros(n, dtype=np.int64)
+        self._autoreset = np.zeros(n, dtype=np.bool_)
+        self._all = np.ones(n, dtype=np.bool_)
+        self._rngs: list[np.random.Generator | None] = [None] * n
+        self._has_reset = False
+        self._histories: list[list[NDArray[np.float64]]] = [[] for _ in range(n)] if render_mode else []
+        self._renderers: list[Any] = []
+
+    # --- reset and step -----------------------------------------------------------------
+
+    def reset(
+        self, *, seed: int | Sequence[int | None] | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[NDArray[np.float32], dict[str, Any]]:
+        """Reset every sub-env (or those in `options["reset_mask"]`); sub-env i takes seed + i."""
+        n = self.num_envs
+        options = dict(options) if options else {}
+        mask = options.pop("reset_mask", None)
+        if mask is None:
+            mask = self._all
+        elif not (isinstance(mask, np.ndarray) and mask.dtype == np.bool_ and mask.shape == (n,) and mask.any()):
+            raise ValueError(f"options['reset_mask']: must be a bool array of shape ({n},) with a True value")
+        if seed is None:
+            seeds: Sequence[int | None] = [None] * n
+        elif isinstance(seed, int | np.integer):
+            seeds = [int(seed) + i for i in range(n)]
+        else:
+            seeds = list(seed)
+            if len(seeds) != n:
+                raise ValueError(f"seed: a list of seeds must have num_envs = {n} entries (got {len(seeds)})")
+        rows = np.flatnonzero(mask)
+        for i in rows:
+            if seeds[i] is not None or self._rngs[i] is None:
+                self._rngs[i], _ = seeding.np_random(seeds[i])
+        self._reset_rows(rows, options)
+        self._autoreset[rows] = False
+        self._has_reset = True
+        return self._obs.copy(), self._infos(mask)
+
+    def step(
+        self, actions: Any
+    ) -> tuple[NDArray[np.float32], NDArray[np.float64], NDArray[np.bool_], NDArray[np.bool_], dict[str, Any]]:
+        if not self._has_reset:
+            raise RuntimeError("Call reset() before step().")
+        a = np.asarray(actions, dtype=np.float64)
+        if a.shape != (self.num_envs, 3):
+            raise ValueError(f"actions: expected shape ({self.num_envs}, 3) (RTN thrust fractions), got {a.shape}")
+        if not np.isfinite(a).all():
+            raise ValueError("actions: must be finite (got NaN or inf); the state is unchanged")
+        next_step = self.autoreset_mode == AutoresetMode.NEXT_STEP
+        restarting = self._autoreset if next_step else None
+        active = ~restarting if restarting is not None else self._all
+        step_batch(self._sim, a, active, self._cfg, self._table, self._obs, self._info)
+        self._steps += active
+        rewards = np.where(active, self._info[:, I_REWARD], 0.0)
+        terminated = active & (self._info[:, I_TERMINATED] > 0.5)
+        truncated = active & (self._steps >= self.max_episode_steps)
+        if self.render_mode:
+            self._record(np.flatnonzero(active))
+        done = terminated | truncated
+        infos: dict[str, Any] = {}
+        if next_step:
+            if restarting.any():
+                self._reset_rows(np.flatnonzero(restarting), {})
+            self._autoreset = done
+        elif done.any():
+            infos["final_obs"] = np.full(self.num_envs, None, dtype=object)
+            for i in np.flatnonzero(done):
+                infos["final_obs"][i] = self._obs[i].copy()
+            infos["_final_obs"] = done.copy()
+            infos["final_info"] = self._infos(done)
+            infos["_final_info"] = done.copy()
+            self._reset_rows(np.flatnonzero(done), {})
+        infos.update(self._infos(self._all))
+        return self._obs.copy(), rewards, terminated, truncated, infos
+
+    def _reset_rows(self, rows: NDArray[np.int64], options: dict[str, Any]) -> None:
+        draws = np.empty((len(rows), N_DRAWS))
+        for k, i in enumerate(rows):
+            draws[k] = draw_scenario(self._rngs[i], self.config, options)  # type: ignore[arg-type]
+        reset_rows(self._sim, rows.astype(np.int64), self._cfg, draws, self._obs, self._info)
+        self._steps[rows] = 0
+        if self.render_mode:
+            for i in rows:
+                self._histories[i] = []
+            self._record(rows)
+
+    def _infos(self, mask: NDArray[np.bool_]) -> dict[str, Any]:
+        """Dict of arrays with `_key` masks (zeros outside the mask, as SyncVectorEnv gives them)."""
+        values = np.where(mask[:, None], self._info[:, : len(INFO_KEYS)], 0.0).T
+        masks = np.repeat(mask[None], len(INFO_KEYS), axis=0)
+        infos: dict[str, Any] = {}
+        for j, key in enumerate(INFO_KEYS):
+            infos[key] = values[j] > 0.5 if j == _IN_BAND else values[j]
+            infos[f"_{key}"] = masks[j]
+        return infos
+
+    # --- rendering ----------------------------------------------------------------------
+
+    def _record(self, rows: NDArray[np.int64]) -> None:
+        for i in rows:
+            self._histories[i].append(history_record(self._sim[i], self._info[i]))
+
+    def render(self) -> tuple[NDArray[np.uint8], ...] | None:
+        """One rgb frame per sub-env (render_mode="rgb_array"), else None."""
+        if self.render_mode is None:
+            return None
+        from orbit_gym.render import Renderer
+
+        while len(self._renderers) < self.num_envs:
+            self._renderers.append(Renderer(self.config.band_m, self.config.box_multiple))
+        return tuple(r.draw(np.asarray(h)) for r, h in zip(self._renderers, self._histories, strict=True))
+
+    def close_extras(self, **kwargs: Any) -> None:
+        for r in self._renderers:
+            r.close()
+        self._renderers = []
+
+
+def _autoreset_mode(mode: AutoresetMode | str) -> AutoresetMode:
+    """An AutoresetMode from itself or its name / value ("next_step", "SameStep", ...)."""
+    if isinstance(mode, str):
+        names = {m.name.lower(): m for m in AutoresetMode} | {m.value.lower(): m for m in AutoresetMode}
+        mode = names.get(mode.lower(), mode)
+    if mode not in (AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP):
+        raise ValueError(f"autoreset_mode: must be AutoresetMode.NEXT_STEP or AutoresetMode.SAME_STEP (got {mode!r})")
+    return mode
+
+
+def _is_count(x: Any) -> bool:
+    return not isinstance(x, bool) and isinstance(x, int | np.integer) and x >= 1
