@@ -28,3 +28,15 @@ def test_quick_start_runs() -> None:
     decay = namespace["model"].energy_sma(namespace["state"]) - namespace["model"].energy_sma(namespace["day"])  # type: ignore[attr-defined]
     assert 300.0 < decay < 500.0  # the README says ~390 m
     assert namespace["raised"].shape == (1000, 6)  # type: ignore[attr-defined]
+
+
+def test_vector_quick_start_runs() -> None:
+    section = README.split("## Many satellites at once\n", 1)[1].split("\n## ", 1)[0]
+    vector_block, sb3_block = re.findall(r"```python\n(.*?)```", section, re.S)
+    namespace: dict[str, object] = {}
+    exec(compile(vector_block, "README.md", "exec"), namespace)
+    assert namespace["obs"].shape == (1024, 10)  # type: ignore[attr-defined]
+    # The SB3 block trains for 100k steps; run it with a small budget.
+    short = sb3_block.replace("learn(100_000)", "learn(512)")
+    assert short != sb3_block
+    exec(compile(short, "README.md", "exec"), {})
