@@ -42,32 +42,35 @@ def rates(fns: list[Callable[[], None]], calls: list[int], repeats: int) -> list
     return [statistics.median(s) for s in samples]
 
 
+def bare_kernel(env: OrbitKeepVectorEnv) -> Callable[[], None]:
+    """Integration only: the env's substeps (DOP853, 3 x 200 s, J2 + drag + RTN thrust) for its satellites."""
+    states = env._sim[:, :6].copy()
+    fm = ForceModel(atmosphere=PiecewiseExponential(), ballistic_coefficient=0.022)
+    scale = env._sim[:, 11].copy()
+    thrust = np.full((env.num_envs, 3), 5e-5)
+    return lambda: integrate_batch(states, 3, 200.0, DOP853, fm.params, fm.table, scale, thrust, True)
+
+
 def vector_vs_kernel(n: int, calls: int, repeats: int) -> tuple[float, float]:
     env = OrbitKeepVectorEnv(n)
     env.reset(seed=0)
     actions = np.random.default_rng(0).uniform(-1, 1, (n, 3)).astype(np.float32)
-    states = env._sim[:, :6].copy()
-    fm = ForceModel(atmosphere=PiecewiseExponential(), ballistic_coefficient=0.022)
-    scale = env._sim[:, 11].copy()
-    thrust = np.full((n, 3), 5e-5)
-
-    def bare() -> None:
-        integrate_batch(states, 3, 200.0, DOP853, fm.params, fm.table, scale, thrust, True)
-
-    env_rate, bare_rate = rates([lambda: env.step(actions), bare], [calls, calls], repeats)
+    env_rate, bare_rate = rates([lambda: env.step(actions), bare_kernel(env)], [calls, calls], repeats)
     return env_rate * n, bare_rate * n
 
 
-def native_vs_sync(n: int, calls: int, repeats: int) -> tuple[float, float]:
+def native_vs_sync(n: int, calls: int, repeats: int) -> tuple[float, float, float]:
     native = OrbitKeepVectorEnv(n)
     sync = gym.make_vec("OrbitKeep-v0", num_envs=n, vectorization_mode="sync")
     native.reset(seed=0)
     sync.reset(seed=0)
     actions = np.random.default_rng(0).uniform(-1, 1, (n, 3)).astype(np.float32)
-    native_rate, sync_rate = rates(
-        [lambda: native.step(actions), lambda: sync.step(actions)], [calls, max(1, calls // 20)], repeats
+    native_rate, sync_rate, bare_rate = rates(
+        [lambda: native.step(actions), lambda: sync.step(actions), bare_kernel(native)],
+        [calls, max(1, calls // 20), calls],
+        repeats,
     )
-    return native_rate * n, sync_rate * n
+    return native_rate * n, sync_rate * n, bare_rate * n
 
 
 def ppo_fps(make_env: Callable[[], object], timesteps: int) -> float:
@@ -97,12 +100,13 @@ def main() -> None:
     print(f"| bare integration kernel, same substeps | {bare_sps:,.0f} |")
     print(f"\nratio {env_sps / bare_sps:.2f} (bar: >= 0.5)\n")
 
-    native_sps, sync_sps = native_vs_sync(256, 40 if args.quick else 200, repeats)
+    native_sps, sync_sps, bare256 = native_vs_sync(256, 40 if args.quick else 200, repeats)
     print("| N = 256 | env steps / s |")
     print("|---|---|")
     print(f"| OrbitKeepVectorEnv | {native_sps:,.0f} |")
     print(f"| make_vec sync over OrbitKeep-v0 | {sync_sps:,.0f} |")
-    print(f"\nratio {native_sps / sync_sps:.1f}x (bar: >= 30x)\n")
+    print(f"| bare integration kernel, same substeps | {bare256:,.0f} |")
+    print(f"\nratio {native_sps / sync_sps:.1f}x (bar: >= 30x); the integration alone is {bare256 / sync_sps:.1f}x\n")
 
     if args.skip_ppo:
         return
