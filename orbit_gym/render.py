@@ -63,7 +63,7 @@ class Renderer:
         dv.set_xlabel("time [days]")
         dv.set_title("cumulative delta-v [m/s]", fontsize=10)
         dv.legend(loc="upper left", fontsize=8)
-        canvas = self._fig.canvas
+        canvas: Any = self._fig.canvas  # Agg (or an interactive backend built on it)
         canvas.draw()
         if self._window:
             canvas.flush_events()

@@ -128,7 +128,7 @@ class OrbitKeepVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDA
             if len(seeds) != n:
                 raise ValueError(f"seed: a list of seeds must have num_envs = {n} entries (got {len(seeds)})")
         rows = np.flatnonzero(mask)
-        for i in rows:
+        for i in rows.tolist():
             if seeds[i] is not None or self._rngs[i] is None:
                 self._rngs[i], _ = seeding.np_random(seeds[i])
         self._reset_rows(rows, options)
@@ -147,8 +147,8 @@ class OrbitKeepVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDA
         if not np.isfinite(a).all():
             raise ValueError("actions: must be finite (got NaN or inf); the state is unchanged")
         next_step = self.autoreset_mode == AutoresetMode.NEXT_STEP
-        restarting = self._autoreset if next_step else None
-        active = ~restarting if restarting is not None else self._all
+        restarting = self._autoreset  # only NEXT_STEP ever sets it: sub-envs that finished last step
+        active = ~restarting
         step_batch(self._sim, a, active, self._cfg, self._table, self._obs, self._info)
         self._steps += active
         rewards = np.where(active, self._info[:, I_REWARD], 0.0)
@@ -227,4 +227,4 @@ def _autoreset_mode(mode: AutoresetMode | str) -> AutoresetMode:
 
 
 def _is_count(x: Any) -> bool:
-    return not isinstance(x, bool) and isinstance(x, int | np.integer) and x >= 1
+    return bool(not isinstance(x, bool) and isinstance(x, int | np.integer) and x >= 1)
