@@ -67,3 +67,13 @@ def test_sb3_evaluate_policy_accepts_the_controllers() -> None:
     env = DummyVecEnv([lambda: gym.make("OrbitKeep-v0", max_episode_steps=50)])
     mean, std = evaluation.evaluate_policy(Feedback(), env, n_eval_episodes=2, warn=False)
     assert 30.0 < mean <= 50.0 and std >= 0.0
+
+
+def test_the_shipped_policy_meets_the_bar() -> None:
+    pytest.importorskip("stable_baselines3")
+    from evaluate import load_policy
+
+    pretrained = Path(__file__).resolve().parents[2] / "agents" / "pretrained"
+    s = run_episodes(load_policy(str(pretrained), SEEDS, {}), SEEDS, 1000, {})["summary"]
+    assert s["time_in_band"] >= 0.99
+    assert s["delta_v_efficiency"] >= 0.9

@@ -52,6 +52,7 @@ def run_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
     return out
 
 
+@pytest.mark.slow
 def test_training_writes_a_reproducible_run_folder(run_dir: Path) -> None:
     for name in ("model.zip", "vecnormalize.pkl", "config.yml", "command.txt", "evaluations.npz", "best_model.zip"):
         assert (run_dir / name).is_file(), name
@@ -62,6 +63,7 @@ def test_training_writes_a_reproducible_run_folder(run_dir: Path) -> None:
     assert "--total-timesteps 4096" in (run_dir / "command.txt").read_text()
 
 
+@pytest.mark.slow
 def test_evaluate_compares_a_run_and_controllers(run_dir: Path, tmp_path: Path) -> None:
     out = tmp_path / "eval"
     done = _run([*EVALUATE, "--policy", str(run_dir), "--policy", "deadband", "--policy", "feedback",
@@ -81,6 +83,7 @@ def test_evaluate_compares_a_run_and_controllers(run_dir: Path, tmp_path: Path) 
     assert "| deadband |" in (out / "metrics.md").read_text()
 
 
+@pytest.mark.slow
 def test_resume_continues_the_run(run_dir: Path, tmp_path: Path) -> None:
     import shutil
 
@@ -95,6 +98,7 @@ def test_resume_continues_the_run(run_dir: Path, tmp_path: Path) -> None:
     assert refused.returncode != 0 and "already holds a run" in refused.stderr
 
 
+@pytest.mark.slow
 def test_ctrl_c_saves_a_checkpoint(tmp_path: Path) -> None:
     out = tmp_path / "interrupted"
     proc = subprocess.Popen([*TRAIN, "--out", str(out), "--total-timesteps", "10000000", *SMALL], cwd=ROOT,
