@@ -31,19 +31,6 @@ import numpy as np
 from orbit_gym.controllers import CONTROLLERS
 from orbit_gym.envs import OrbitKeepVectorEnv
 
-METRICS = (
-    "return_mean",
-    "return_std",
-    "time_in_band",
-    "rms_sma_error_m",
-    "max_abs_sma_error_m",
-    "delta_v_mps",
-    "drag_delta_v_mps",
-    "delta_v_efficiency",
-    "propellant_used_kg",
-    "episodes_ended_early",
-)
-
 
 class InputError(Exception):
     """A bad --policy (or other input): reported without a traceback, exit status 2."""

@@ -19,6 +19,12 @@ def finite_array(name: str, value: Any, *, last_dim: int | None = None) -> NDArr
     return arr
 
 
+def finite_rv(r: Any, v: Any) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Position r and velocity v as finite float64 arrays of shape (..., 3), broadcast together."""
+    r_arr, v_arr = np.broadcast_arrays(finite_array("r", r, last_dim=3), finite_array("v", v, last_dim=3))
+    return r_arr, v_arr
+
+
 def finite_scalar(name: str, value: Any, unit: str = "") -> float:
     """`value` as a float; raise ValueError unless it is a finite real number."""
     try:

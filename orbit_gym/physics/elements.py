@@ -32,7 +32,7 @@ from typing import Any, NamedTuple
 import numpy as np
 from numpy.typing import NDArray
 
-from ._validation import finite_array, positive_scalar
+from ._validation import finite_array, finite_rv, positive_scalar
 from .constants import MU_EARTH
 from .element_kernels import (
     ECC_TOL,
@@ -79,29 +79,22 @@ def _mu(mu: Any) -> float:
     return positive_scalar("mu", mu, "m^3/s^2")
 
 
-def _rv(r: Any, v: Any) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    r_arr = finite_array("r", r, last_dim=3)
-    v_arr = finite_array("v", v, last_dim=3)
-    r_arr, v_arr = np.broadcast_arrays(r_arr, v_arr)
-    return r_arr, v_arr
-
-
 def angular_momentum(r: Any, v: Any) -> NDArray[np.float64]:
     """Specific angular momentum h = r x v [m^2/s] (lecture Sec. 3)."""
-    r_arr, v_arr = _rv(r, v)
+    r_arr, v_arr = finite_rv(r, v)
     return np.cross(r_arr, v_arr)
 
 
 def eccentricity_vector(r: Any, v: Any, mu: float = MU_EARTH) -> NDArray[np.float64]:
     """Eccentricity vector e = (v x h)/mu - r/|r| [-] (lecture Sec. 3)."""
-    r_arr, v_arr = _rv(r, v)
+    r_arr, v_arr = finite_rv(r, v)
     h = np.cross(r_arr, v_arr)
     return np.cross(v_arr, h) / _mu(mu) - r_arr / np.linalg.norm(r_arr, axis=-1, keepdims=True)
 
 
 def specific_energy(r: Any, v: Any, mu: float = MU_EARTH) -> Any:
     """Specific mechanical energy v^2/2 - mu/|r| [m^2/s^2] (lecture Sec. 3)."""
-    r_arr, v_arr = _rv(r, v)
+    r_arr, v_arr = finite_rv(r, v)
     return _out(0.5 * _dot(v_arr, v_arr) - _mu(mu) / np.linalg.norm(r_arr, axis=-1))
 
 
@@ -113,7 +106,7 @@ def rv_to_coe(r: Any, v: Any, mu: float = MU_EARTH) -> OrbitalElements:
     (h = r x v = 0), which has no orbital plane.
     """
     mu = _mu(mu)
-    r_arr, v_arr = _rv(r, v)
+    r_arr, v_arr = finite_rv(r, v)
     shape = r_arr.shape[:-1]
     states = np.concatenate([r_arr, v_arr], axis=-1).reshape(-1, 6)
     out = np.empty((states.shape[0], 7))

@@ -23,7 +23,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ._validation import finite_array
+from ._validation import finite_array, finite_rv
 from .element_kernels import rot313_many
 
 Matrix = NDArray[np.float64]
@@ -36,19 +36,13 @@ def _unit(x: NDArray[np.float64], name: str) -> NDArray[np.float64]:
     return x / norm
 
 
-def _rv(r: Any, v: Any) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    r_arr = finite_array("r", r, last_dim=3)
-    v_arr = finite_array("v", v, last_dim=3)
-    return np.broadcast_arrays(r_arr, v_arr)  # type: ignore[return-value]
-
-
 def rtn_matrix(r: Any, v: Any) -> Matrix:
     """Rows R (radial), T = N x R (along-track), N (orbit normal) of the RTN frame.
 
     r [m], v [m/s] in ECI, shape (..., 3). Raises ValueError for r = 0 or a
     rectilinear orbit (r x v = 0), where the frame is undefined.
     """
-    r_arr, v_arr = _rv(r, v)
+    r_arr, v_arr = finite_rv(r, v)
     rhat = _unit(r_arr, "r")
     nhat = _unit(np.cross(r_arr, v_arr), "h")
     that = np.cross(nhat, rhat)
@@ -66,7 +60,7 @@ def lvlh_matrix(r: Any, v: Any) -> Matrix:
 
 def local_orbital_matrix(r: Any, v: Any) -> Matrix:
     """Rows o1 = v/|v|, o2 (orbit pole), o3 = o1 x o2 of the lecture's local orbital frame."""
-    r_arr, v_arr = _rv(r, v)
+    r_arr, v_arr = finite_rv(r, v)
     o1 = _unit(v_arr, "v")
     o2 = _unit(np.cross(r_arr, v_arr), "h")
     return np.stack([o1, o2, np.cross(o1, o2)], axis=-2)
