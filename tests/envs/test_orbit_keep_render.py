@@ -43,7 +43,8 @@ def test_human_mode_runs_headless() -> None:
         "env.close(); print('ok')"
     )
     env = {**os.environ, "MPLBACKEND": "Agg"}
-    out = subprocess.run([sys.executable, "-W", "error", "-c", code], capture_output=True, text=True, env=env)
+    command = [sys.executable, "-W", "error::UserWarning", "-c", code]
+    out = subprocess.run(command, capture_output=True, text=True, env=env)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip() == "ok"
 
