@@ -40,3 +40,11 @@ def test_vector_quick_start_runs() -> None:
     short = sb3_block.replace("learn(100_000)", "learn(512)")
     assert short != sb3_block
     exec(compile(short, "README.md", "exec"), {})
+
+
+def test_files_the_readme_shows_are_in_the_repository() -> None:
+    images = re.findall(r"!\[[^\]]*\]\(([^)]+)\)", README)
+    assert images
+    for path in images:
+        assert (ROOT / path).is_file(), path
+    assert (ROOT / "agents" / "pretrained" / "eval" / "metrics.md").read_text().strip() in README
