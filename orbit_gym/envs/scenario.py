@@ -9,6 +9,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from orbit_gym.physics._validation import finite_scalar
+
 from .config import OrbitKeepConfig
 from .kernel import D_ARG_LAT, D_ARGP, D_ECC, D_OFFSET, D_RAAN, D_RHO, N_DRAWS
 
@@ -49,12 +51,7 @@ def draw_scenario(
 
 
 def _check_option(key: str, value: Any, config: OrbitKeepConfig) -> float:
-    try:
-        x = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"options[{key!r}]: must be a real number (got {value!r})") from None
-    if not math.isfinite(x):
-        raise ValueError(f"options[{key!r}]: must be finite (got {value!r})")
+    x = finite_scalar(f"options[{key!r}]", value)
     if key == "density_scale" and x <= 0.0:
         raise ValueError(f"options['density_scale']: must be > 0 (got {value!r})")
     if key == "eccentricity" and not 0.0 <= x < 0.05:
