@@ -7,6 +7,7 @@ same figure in a window when matplotlib has an interactive backend.
 
 from __future__ import annotations
 
+import weakref
 from typing import Any
 
 import numpy as np
@@ -28,10 +29,14 @@ class Renderer:
         self._band = band_m
         self._box = box_multiple * band_m
         self._window = False
+        self._pyplot = human
         if human:
             import matplotlib.pyplot as plt
 
             self._fig = plt.figure(figsize=(10, 3.2), dpi=dpi)
+            # pyplot keeps every figure it made until plt.close, window or not: close it with the
+            # renderer, and when an env is dropped without close().
+            weakref.finalize(self, plt.close, self._fig)
             self._window = not any(k in matplotlib.get_backend().lower() for k in _NON_INTERACTIVE)
             if self._window:
                 plt.show(block=False)
@@ -96,10 +101,11 @@ class Renderer:
         ax.set_title("orbit (its plane, to scale)", fontsize=10)
 
     def close(self) -> None:
-        if self._window:
+        if self._pyplot:
             import matplotlib.pyplot as plt
 
             plt.close(self._fig)
+            self._pyplot = False
 
 
 def _circle(radius_km: float) -> Any:

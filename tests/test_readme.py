@@ -1,5 +1,7 @@
 """The README's set-up commands are the ones CI runs, and its quick start runs."""
 
+import contextlib
+import io
 import re
 from pathlib import Path
 
@@ -40,6 +42,16 @@ def test_vector_quick_start_runs() -> None:
     short = sb3_block.replace("learn(100_000)", "learn(512)")
     assert short != sb3_block
     exec(compile(short, "README.md", "exec"), {})
+
+
+def test_physics_reentry_block_runs() -> None:
+    section = README.split("## Physics\n", 1)[1].split("\n## ", 1)[0]
+    (block,) = re.findall(r"```python\n(.*?)```", section, re.S)
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        exec(compile(block, "README.md", "exec"), {})
+    hours = re.fullmatch(r"re-entered after (\d+\.\d) h\n", out.getvalue())
+    assert hours is not None and f"# {hours.group(1)} h" in block  # the comment says what it prints
 
 
 def test_files_the_readme_shows_are_in_the_repository() -> None:

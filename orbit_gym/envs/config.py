@@ -7,7 +7,18 @@ import math
 from dataclasses import dataclass, field
 from typing import Any
 
+import numpy as np
+from numpy.typing import NDArray
+
+from orbit_gym.physics import MU_EARTH, R_EARTH, Exponential, PiecewiseExponential
 from orbit_gym.physics.integrators import METHODS
+from orbit_gym.physics.limits import (
+    MAX_DRAG_STEP_RATE,
+    STEP_ANGLE,
+    drag_step_rate,
+    max_step,
+    max_thrust_acceleration,
+)
 
 ATMOSPHERES = ("piecewise", "exponential")
 
@@ -24,6 +35,13 @@ class OrbitKeepConfig:
     range), so a policy can always win, but only by thrusting a small, well
     timed fraction of the time. A +-500 m band is ~13 hours of uncontrolled
     decay at nominal density: the agent must act several times a day.
+
+    Every number has a physically meaningful range (`RANGES`, quoted in the
+    error messages), and together they must describe a scenario the fixed-step
+    propagation can follow (`orbit_gym.physics.limits`): the integrator step
+    resolves the lowest orbit the box allows and the drag at the re-entry
+    floor, and every start orbit's perigee lies above that floor. Invalid
+    values raise ValueError naming the parameter and its valid range.
     """
 
     # force model
@@ -60,13 +78,15 @@ class OrbitKeepConfig:
     box_multiple: float = 3.0
     """the episode terminates when |sma error| exceeds box_multiple * band_m [-]"""
     reentry_altitude_km: float = 120.0
-    """the episode terminates below this altitude [km]"""
+    """the episode terminates below this altitude [km], checked after every integrator step (the air below
+    it is held at its density there, so the step that crosses it stays finite)"""
 
     # time
     decision_interval_s: float = 600.0
     """simulated time between actions [s]"""
     integrator_step_s: float = 200.0
-    """largest integrator step [s] (DOP853 at 200 s: ~4 mm a day at 350 km with J2 and drag)"""
+    """largest integrator step [s] (DOP853 at 200 s: ~4 mm a day at 350 km with J2 and drag); at most 0.4 rad
+    (DOP853) or 0.1 rad (RK4) of the lowest orbit the box allows: 349 s / 87 s at the defaults"""
     integrator: str = "dop853"
     """'dop853' or 'rk4'"""
     episode_days: float = 10.0
@@ -76,7 +96,7 @@ class OrbitKeepConfig:
     reward_in_band: float = 1.0
     """reward per step while the tracked semi-major axis is inside the band"""
     reward_tracking: float = 0.5
-    """weight of -(sma error / band)^2 per step"""
+    """weight of -(sma error / band)^2 per step, the error saturating at the box (where the episode ends)"""
     reward_propellant: float = 2.0
     """weight of -(delta-v this step / delta-v of one step at full thrust)"""
     terminal_penalty: float = 100.0
@@ -97,40 +117,98 @@ class OrbitKeepConfig:
     def __post_init__(self) -> None:
         if self.extra:
             raise ValueError(f"unknown parameter(s) {sorted(self.extra)}; valid: {', '.join(parameter_names())}")
-        for name in _POSITIVE:
-            _require(name, getattr(self, name), lambda x: x > 0, "> 0")
-        for name in _NON_NEGATIVE:
-            _require(name, getattr(self, name), lambda x: x >= 0, ">= 0")
-        for name in ("j2", "drag", "rotating_atmosphere", "randomize_phase"):
-            if not isinstance(getattr(self, name), bool):
-                raise ValueError(f"{name}: must be True or False (got {getattr(self, name)!r})")
-        if self.atmosphere not in ATMOSPHERES:
-            raise ValueError(f"atmosphere: must be one of {ATMOSPHERES} (got {self.atmosphere!r})")
-        if self.integrator not in METHODS:
-            raise ValueError(f"integrator: must be one of {tuple(METHODS)} (got {self.integrator!r})")
+        for name in _FLAGS:
+            value = getattr(self, name)
+            if not isinstance(value, bool | np.bool_):
+                raise ValueError(f"{name}: must be True or False (got {value!r})")
+            object.__setattr__(self, name, bool(value))
+        for name, choices in (("atmosphere", ATMOSPHERES), ("integrator", tuple(METHODS))):
+            if not isinstance(getattr(self, name), str) or getattr(self, name) not in choices:
+                raise ValueError(f"{name}: must be one of {choices} (got {getattr(self, name)!r})")
+        for name, bounds in RANGES.items():
+            object.__setattr__(self, name, bounds.check(name, getattr(self, name)))
+        object.__setattr__(self, "density_scale_range", _scale_range(self.density_scale_range))
+        self._check_combination()
+
+    def _check_combination(self) -> None:
+        """Cross-parameter limits: mass, the box above the floor, perigee, step and drag resolution."""
         if not self.propellant_kg < self.wet_mass_kg:
             raise ValueError(
                 f"propellant_kg: must be in [0, wet_mass_kg = {self.wet_mass_kg}) kg (got {self.propellant_kg})"
             )
-        _require("box_multiple", self.box_multiple, lambda x: x > 1, "> 1")
-        _require("target_inclination_deg", self.target_inclination_deg, lambda x: 0 <= x <= 180, "in [0, 180] deg")
-        _require("initial_offset_fraction", self.initial_offset_fraction, lambda x: x <= 1, "in [0, 1]")
-        _require("eccentricity_max", self.eccentricity_max, lambda x: x < 0.05, "in [0, 0.05)")
-        _require(
-            "integrator_step_s",
-            self.integrator_step_s,
-            lambda x: x <= self.decision_interval_s,
-            f"in (0, decision_interval_s = {self.decision_interval_s}] s",
-        )
         lowest_km = self.target_altitude_km - self.box_multiple * self.band_m / 1e3
         if lowest_km <= self.reentry_altitude_km:
             raise ValueError(
                 f"target_altitude_km: the outer box reaches down to {lowest_km:g} km; it must stay above "
                 f"reentry_altitude_km = {self.reentry_altitude_km:g} km (target > reentry + box_multiple * band)"
             )
-        lo, hi = _pair("density_scale_range", self.density_scale_range)
-        if not 0 < lo <= hi:
-            raise ValueError(f"density_scale_range: must satisfy 0 < low <= high (got {self.density_scale_range!r})")
+        r_floor = R_EARTH + self.reentry_altitude_km * 1e3
+        a_low = R_EARTH + lowest_km * 1e3
+        e_limit = min(ECCENTRICITY_LIMIT, 1.0 - r_floor / a_low)
+        if not self.eccentricity_max < e_limit:
+            raise ValueError(
+                f"eccentricity_max: must be in [0, {e_limit:.4g}) (got {self.eccentricity_max!r}): below "
+                f"{ECCENTRICITY_LIMIT} and low enough that the perigee of the lowest orbit in the box, "
+                "a (1 - e), stays above reentry_altitude_km"
+            )
+        dry = self.wet_mass_kg - self.propellant_kg
+        thrust_limit = max_thrust_acceleration(r_floor, MU_EARTH) * dry
+        if self.max_thrust_n > thrust_limit:
+            raise ValueError(
+                f"max_thrust_n: must be <= {thrust_limit:.4g} N here (got {self.max_thrust_n:g}): at most gravity's "
+                "pull at the re-entry floor on the dry mass (~1 g); stronger thrust is a launch, not station keeping"
+            )
+        if self.integrator_step_s > self.decision_interval_s:
+            raise ValueError(
+                f"integrator_step_s: must be in [1, decision_interval_s = {self.decision_interval_s:g}] s "
+                f"(got {self.integrator_step_s:g})"
+            )
+        step_limit = max_step(self.integrator, self.lowest_radius_m, MU_EARTH)
+        if self.integrator_step_s > step_limit:
+            raise ValueError(
+                f"integrator_step_s: must be <= {step_limit:.4g} s for {self.integrator!r} here "
+                f"({STEP_ANGLE[self.integrator]} rad of the lowest orbit the box and eccentricity_max allow; "
+                f"a longer fixed step no longer follows the orbit), got {self.integrator_step_s:g}"
+            )
+        if self.episode_days * 86400.0 < self.decision_interval_s:
+            raise ValueError(
+                f"episode_days: must cover at least one decision_interval_s = {self.decision_interval_s:g} s "
+                f"(got {self.episode_days:g} days)"
+            )
+        if self.drag:
+            h = self.decision_interval_s / self.substeps
+            bc = self.drag_coefficient * self.drag_area_m2 / dry
+            floor = self.reentry_altitude_km * 1e3
+            rate = drag_step_rate(h, floor, self.density_table(), self.density_scale_range[1], bc, R_EARTH, MU_EARTH)
+            if rate > MAX_DRAG_STEP_RATE:
+                raise ValueError(
+                    f"reentry_altitude_km: at {self.reentry_altitude_km:g} km and density scale "
+                    f"{self.density_scale_range[1]:g}, drag (C_D A / dry mass = {bc:.4g} m^2/kg) slows the "
+                    f"satellite with an e-folding time of {2.0 * h / rate:.3g} s, shorter than twice the "
+                    f"integrator step ({h:.4g} s): raise reentry_altitude_km, lower the ballistic coefficient "
+                    "or density_scale_range, or shorten integrator_step_s"
+                )
+
+    @property
+    def substeps(self) -> int:
+        """Integrator steps per decision interval."""
+        return max(1, math.ceil(self.decision_interval_s / self.integrator_step_s - 1e-9))
+
+    @property
+    def lowest_radius_m(self) -> float:
+        """Radius [m] of the lowest perigee an episode can start from: the box bottom times (1 - eccentricity_max)."""
+        a_low = R_EARTH + self.target_altitude_km * 1e3 - self.box_multiple * self.band_m
+        return a_low * (1.0 - self.eccentricity_max)
+
+    def density_table(self) -> NDArray[np.float64]:
+        """The atmosphere's layer table (rows h0 [m], rho0 [kg/m^3], H [m])."""
+        if self.atmosphere == "piecewise":
+            return PiecewiseExponential().table
+        # The lecture's single exponential, fitted at the target altitude to Vallado's row there.
+        h0 = self.target_altitude_km * 1e3
+        table = PiecewiseExponential().table
+        row = max(int(np.searchsorted(table[:, 0], h0, side="right")) - 1, 0)
+        return Exponential(float(PiecewiseExponential().density(h0)), h0, float(table[row, 2])).table
 
     @classmethod
     def from_kwargs(cls, **kwargs: Any) -> OrbitKeepConfig:
@@ -146,44 +224,77 @@ def parameter_names() -> list[str]:
     return [f.name for f in dataclasses.fields(OrbitKeepConfig) if f.name != "extra"]
 
 
-_POSITIVE = (
-    "wet_mass_kg",
-    "drag_area_m2",
-    "drag_coefficient",
-    "max_thrust_n",
-    "isp_s",
-    "target_altitude_km",
-    "band_m",
-    "decision_interval_s",
-    "integrator_step_s",
-    "episode_days",
-)
-_NON_NEGATIVE = (
-    "propellant_kg",
-    "reentry_altitude_km",
-    "reward_in_band",
-    "reward_tracking",
-    "reward_propellant",
-    "terminal_penalty",
-    "initial_offset_fraction",
-    "eccentricity_max",
-)
+@dataclass(frozen=True)
+class Range:
+    """A closed (or half-open) interval of real numbers, with its unit, for a parameter's error message."""
+
+    low: float
+    high: float
+    unit: str = ""
+    low_open: bool = False
+
+    def check(self, name: str, value: Any) -> float:
+        """`value` as a float; ValueError naming `name` and the range unless a real number inside it."""
+        x = real_number(name, value, self.text())
+        if not (self.low < x if self.low_open else self.low <= x) or not x <= self.high:
+            raise ValueError(f"{name}: must be in {self.text()} (got {value!r})")
+        return x
+
+    def text(self) -> str:
+        unit = f" {self.unit}" if self.unit else ""
+        return f"{'(' if self.low_open else '['}{self.low:g}, {self.high:g}]{unit}"
 
 
-def _require(name: str, value: Any, ok: Any, valid: str) -> None:
+def real_number(name: str, value: Any, valid: str) -> float:
+    """`value` as a finite float; a bool, a string or anything but an int or float is a ValueError."""
+    if isinstance(value, bool | np.bool_) or not isinstance(value, int | float | np.integer | np.floating):
+        raise ValueError(f"{name}: must be a real number in {valid} (got {value!r} of type {type(value).__name__})")
+    x = float(value)
+    if not math.isfinite(x):
+        raise ValueError(f"{name}: must be in {valid} (got {value!r})")
+    return x
+
+
+ECCENTRICITY_LIMIT = 0.05
+"""Largest initial eccentricity [-]: the task is near-circular station keeping."""
+
+SCALE_RANGE = Range(0.01, 100.0)
+"""Density scale factors [-] a scenario may draw (solar activity moves LEO density ~0.2-4x the table)."""
+
+RANGES: dict[str, Range] = {
+    "wet_mass_kg": Range(0.1, 1e6, "kg"),
+    "propellant_kg": Range(0.0, 1e6, "kg"),
+    "drag_area_m2": Range(1e-4, 1e4, "m^2"),
+    "drag_coefficient": Range(0.1, 10.0),
+    "max_thrust_n": Range(1e-6, 1e4, "N"),
+    "isp_s": Range(1.0, 1e5, "s"),
+    "target_altitude_km": Range(0.0, 2000.0, "km", low_open=True),  # LEO's upper edge
+    "target_inclination_deg": Range(0.0, 180.0, "deg"),
+    "band_m": Range(1.0, 1e5, "m"),
+    "box_multiple": Range(1.0, 100.0, low_open=True),
+    "reentry_altitude_km": Range(0.0, 2000.0, "km"),
+    "decision_interval_s": Range(1.0, 86400.0, "s"),
+    "integrator_step_s": Range(1.0, 86400.0, "s"),  # below 1 s round-off outgrows the truncation error
+    "episode_days": Range(0.0, 3650.0, "days", low_open=True),
+    "reward_in_band": Range(0.0, 1e6),
+    "reward_tracking": Range(0.0, 1e6),
+    "reward_propellant": Range(0.0, 1e6),
+    "terminal_penalty": Range(0.0, 1e6),
+    "initial_offset_fraction": Range(0.0, 1.0),
+    "eccentricity_max": Range(0.0, ECCENTRICITY_LIMIT),
+}
+"""Valid range of every numeric parameter (the cross-parameter limits are checked after these)."""
+
+_FLAGS = ("j2", "drag", "rotating_atmosphere", "randomize_phase")
+
+
+def _scale_range(value: Any) -> tuple[float, float]:
+    name = "density_scale_range"
     try:
-        x = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name}: must be a real number {valid} (got {value!r})") from None
-    if not math.isfinite(x) or not ok(x):
-        raise ValueError(f"{name}: must be {valid} (got {value!r})")
-
-
-def _pair(name: str, value: Any) -> tuple[float, float]:
-    try:
-        lo, hi = (float(v) for v in value)
+        lo, hi = value
     except (TypeError, ValueError):
         raise ValueError(f"{name}: must be a pair (low, high) (got {value!r})") from None
-    if not (math.isfinite(lo) and math.isfinite(hi)):
-        raise ValueError(f"{name}: must be finite (got {value!r})")
+    lo, hi = SCALE_RANGE.check(f"{name}[0]", lo), SCALE_RANGE.check(f"{name}[1]", hi)
+    if not lo <= hi:
+        raise ValueError(f"{name}: must satisfy low <= high, both in {SCALE_RANGE.text()} (got {value!r})")
     return lo, hi

@@ -16,10 +16,11 @@ import numpy as np
 from numba import njit, prange
 from numpy.typing import NDArray
 
-from orbit_gym.physics import G0, J2_EARTH, MU_EARTH, OMEGA_EARTH, R_EARTH, Exponential, PiecewiseExponential
+from orbit_gym.physics import G0, J2_EARTH, MU_EARTH, OMEGA_EARTH, R_EARTH
+from orbit_gym.physics.atmosphere import floored_table
 from orbit_gym.physics.element_kernels import coe2rv, rv2coe
 from orbit_gym.physics.forces import drag_along_velocity, energy_sma, j2_potential
-from orbit_gym.physics.integrators import METHODS, integrate
+from orbit_gym.physics.integrators import EVALUATIONS_PER_STEP, METHODS, integrate
 
 from .config import OrbitKeepConfig
 
@@ -90,11 +91,9 @@ NONFINITE_ACTION = 1
 def pack_config(config: OrbitKeepConfig) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """(cfg, atmosphere table) for the kernels, from a validated config."""
     a_target = R_EARTH + config.target_altitude_km * 1e3
-    if config.atmosphere == "piecewise":
-        table = PiecewiseExponential().table
-    else:  # the lecture's single exponential, fitted at the target altitude
-        h0 = config.target_altitude_km * 1e3
-        table = Exponential(float(PiecewiseExponential().density(h0)), h0, _local_scale_height(h0)).table
+    # Below the re-entry floor (where the episode ends) the air is held at its floor density, so the
+    # substep that crosses the floor stays finite (orbit_gym.physics.limits).
+    table = floored_table(config.density_table(), config.reentry_altitude_km * 1e3)
     f_max, wet = config.max_thrust_n, config.wet_mass_kg
     dt = config.decision_interval_s
     cfg = np.zeros(N_CFG)
@@ -114,7 +113,7 @@ def pack_config(config: OrbitKeepConfig) -> tuple[NDArray[np.float64], NDArray[n
     cfg[C_BOX] = config.box_multiple * config.band_m
     cfg[C_R_FLOOR] = R_EARTH + config.reentry_altitude_km * 1e3
     cfg[C_DT] = dt
-    cfg[C_NSUB] = math.ceil(dt / config.integrator_step_s - 1e-9)
+    cfg[C_NSUB] = config.substeps
     cfg[C_METHOD] = METHODS[config.integrator]
     cfg[C_HORIZON] = config.episode_days * 86400.0
     cfg[C_W_IN] = config.reward_in_band
@@ -129,16 +128,21 @@ def pack_config(config: OrbitKeepConfig) -> tuple[NDArray[np.float64], NDArray[n
     return cfg, table
 
 
-def _local_scale_height(h: float) -> float:
-    """Scale height [m] of Vallado's table at altitude h [m] (the row that applies there)."""
-    table = PiecewiseExponential().table
-    row = int(np.searchsorted(table[:, 0], h, side="right")) - 1
-    return float(table[max(row, 0), 2])
-
-
 @njit(cache=True, error_model="numpy", inline="always")
 def _clip(x: float, lo: float, hi: float) -> float:
     return lo if x < lo else (hi if x > hi else x)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _finite6(y: NDArray[np.float64]) -> bool:
+    return (
+        math.isfinite(y[0])
+        and math.isfinite(y[1])
+        and math.isfinite(y[2])
+        and math.isfinite(y[3])
+        and math.isfinite(y[4])
+        and math.isfinite(y[5])
+    )
 
 
 @njit(cache=True, error_model="numpy")
@@ -256,18 +260,37 @@ def step_one(
     h = dt / n_sub
     method = int(cfg[C_METHOD])
     rho = sim[S_RHO]
+    r_floor = cfg[C_R_FLOOR]
     y = sim[0:6]
-    # Drag's delta-v along the velocity, by the trapezoid rule on the integrator's steps.
+    # Drag's delta-v along the velocity, by the trapezoid rule on the integrator's steps. The satellite
+    # is checked after each step: below the floor the episode ends there; a step that breaks down (only
+    # possible deep in the air, the config keeps the drag resolved above the floor) is undone.
     drag_dv = 0.0
     g0 = drag_along_velocity(y, re, bc, w, table, rho) if bc > 0.0 else 0.0
+    taken = 0
+    fell = False
     for _ in range(n_sub):
-        integrate(y, 1, h, method, fm, table, rho, t0, t1, t2, True)
+        p0, p1, p2, p3, p4, p5 = y[0], y[1], y[2], y[3], y[4], y[5]
+        integrate(y, 1, h, method, fm, table, rho, t0, t1, t2, True, 0.0)
+        if not _finite6(y):
+            y[0], y[1], y[2], y[3], y[4], y[5] = p0, p1, p2, p3, p4, p5
+            fell = True
+            break
         g1 = drag_along_velocity(y, re, bc, w, table, rho) if bc > 0.0 else 0.0
         drag_dv += 0.5 * h * (g0 + g1)
         g0 = g1
+        taken += 1
+        if not y[0] * y[0] + y[1] * y[1] + y[2] * y[2] >= r_floor * r_floor:
+            fell = True
+            break
+    elapsed = dt
+    if taken < n_sub:  # thrust stopped with the episode: the burn of the elapsed time only
+        elapsed = taken * h
+        step_dv *= taken / n_sub
+        m1 = m0 * math.exp(-step_dv / ve)
 
     sim[S_MASS] = m1
-    sim[S_TIME] += dt
+    sim[S_TIME] += elapsed
     sim[S_DV] += step_dv
     sim[S_DRAG_DV] += drag_dv
     sim[S_LAST] = u0 * delivered
@@ -280,9 +303,10 @@ def step_one(
     _fill_info(sim, cfg, a, e, step_dv, info)
 
     err = a - cfg[C_A_TARGET]
-    r = math.sqrt(y[0] * y[0] + y[1] * y[1] + y[2] * y[2])
-    terminated = r < cfg[C_R_FLOOR] or abs(err) > cfg[C_BOX]
-    scaled = err / cfg[C_BAND]
+    terminated = fell or not abs(err) <= cfg[C_BOX]  # NaN-safe: a NaN error terminates too
+    # The tracking penalty saturates at the box (where the episode ends): every reward term stays bounded.
+    box = cfg[C_BOX] / cfg[C_BAND]
+    scaled = _clip(err / cfg[C_BAND], -box, box)
     info[I_R_IN] = cfg[C_W_IN] * info[I_IN_BAND]
     info[I_R_TRACK] = -cfg[C_W_TRACK] * scaled * scaled
     info[I_R_PROP] = -cfg[C_W_PROP] * step_dv / cfg[C_DV_SCALE]
@@ -290,10 +314,6 @@ def step_one(
     info[I_REWARD] = info[I_R_IN] + info[I_R_TRACK] + info[I_R_PROP] + info[I_R_TERM]
     info[I_TERMINATED] = 1.0 if terminated else 0.0
     return OK
-
-
-PARALLEL_MIN_ENVS = 64
-"""Batches at least this large are spread over numba's threads."""
 
 
 @njit(cache=True, parallel=True)
@@ -305,20 +325,33 @@ def step_batch(
     table: NDArray[np.float64],
     obs: NDArray[np.float32],
     info: NDArray[np.float64],
+    parallel: bool,
 ) -> None:
     """`step_one` on every row with `active[i]` (actions checked finite by the caller).
 
-    Rows are independent, so results depend neither on N nor on the thread count.
+    Rows are independent, so results depend neither on N, nor on `parallel`
+    (rows over numba's threads: see `evaluations_per_step`), nor on the
+    thread count.
     """
     n = sim.shape[0]
-    if n < PARALLEL_MIN_ENVS:
-        for i in range(n):
-            if active[i]:
-                step_one(sim[i], actions[i], cfg, table, obs[i], info[i])
-    else:
+    if parallel:
         for i in prange(n):
             if active[i]:
                 step_one(sim[i], actions[i], cfg, table, obs[i], info[i])
+    else:
+        for i in range(n):
+            if active[i]:
+                step_one(sim[i], actions[i], cfg, table, obs[i], info[i])
+
+
+def evaluations_per_step(cfg: NDArray[np.float64]) -> float:
+    """Force evaluations of one satellite's decision step (for `orbit_gym._threading.run_parallel`).
+
+    The substeps' integration, plus the rest of the step (drag delta-v,
+    elements, observation) at about ten evaluations' cost.
+    """
+    per_substep = EVALUATIONS_PER_STEP["rk4" if int(cfg[C_METHOD]) == METHODS["rk4"] else "dop853"] + 1
+    return cfg[C_NSUB] * per_substep + 10.0
 
 
 @njit(cache=True)

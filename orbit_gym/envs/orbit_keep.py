@@ -9,6 +9,7 @@ import numpy as np
 from gymnasium import spaces
 from numpy.typing import NDArray
 
+from .actions import as_actions
 from .config import OrbitKeepConfig
 from .kernel import (
     C_SMA_OBS_MAX,
@@ -30,7 +31,7 @@ from .kernel import (
     reset_one,
     step_one,
 )
-from .scenario import draw_scenario
+from .scenario import check_options, draw_scenario
 
 _N_KEYS = len(INFO_KEYS)
 _IN_BAND = INFO_KEYS.index("in_band")
@@ -117,15 +118,19 @@ class OrbitKeepEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
     A sum of named terms, each in `info` (weights are constructor kwargs):
 
     - `reward_in_band` = `reward_in_band` (1.0) while |sma error| <= band_m, else 0;
-    - `reward_tracking` = -`reward_tracking` (0.5) * (sma error / band_m)^2;
+    - `reward_tracking` = -`reward_tracking` (0.5) * (sma error / band_m)^2, the
+      error saturating at the outer box (beyond it the episode ends anyway);
     - `reward_propellant` = -`reward_propellant` (2.0) * step delta-v / delta-v of
       one step at full thrust;
     - `reward_terminal` = -`terminal_penalty` (100) on the step that terminates.
 
-    Holding the band is worth ~1 a step, so spending what drag takes (~6 % of
-    full thrust at nominal density, ~0.12 a step) always pays; every m/s
-    beyond that, or thrust in a useless direction, costs. The best policy
-    stays centred in the band with the least delta-v.
+    Every term is bounded, so every reward is finite: between
+    -(`reward_tracking` * box_multiple^2 + `reward_propellant` * wet/dry mass +
+    `terminal_penalty`) and `reward_in_band`. Holding the band is worth ~1 a
+    step, so spending what drag takes (~6 % of full thrust at nominal density,
+    ~0.12 a step) always pays; every m/s beyond that, or thrust in a useless
+    direction, costs. The best policy stays centred in the band with the
+    least delta-v.
 
     ## Starting State
 
@@ -141,7 +146,12 @@ class OrbitKeepEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
     ## Episode End
 
     - Terminated: |sma error| > `box_multiple` * band_m (the outer box, 1.5 km
-      by default), or altitude below `reentry_altitude_km`.
+      by default), or altitude below `reentry_altitude_km`, checked after every
+      integrator step: the episode ends at the step that crossed the floor
+      (`info["sim_time_s"]` says when; thrust and propellant stop there too).
+      Below the floor the air is held at its floor density, so that step
+      stays finite; a step that broke down anyway (a last safety net; no
+      valid scenario reaches it) is undone and ends the episode.
     - Truncated: by the TimeLimit of `gym.make` after 1440 steps (10 days of
       10-minute decisions); the env never truncates by itself.
 
@@ -168,12 +178,29 @@ class OrbitKeepEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
     | initial_offset_fraction, eccentricity_max, randomize_phase | 0.5, 5e-4, True | -, -, - | start randomisation |
 
     Invalid values raise ValueError at construction naming the parameter and
-    its valid range. `render_mode` is "rgb_array" (the orbit, the tracked error
-    against the band, delta-v spent against drag delta-v) or "human".
+    its valid range: every number has a physical range (`OrbitKeepConfig`'s
+    `RANGES`: e.g. band_m in [1, 1e5] m, decision_interval_s in [1, 86400] s,
+    density scales in [0.01, 100]), bools and strings are not numbers, and
+    the combination must be one the propagation can follow
+    (`orbit_gym.physics.limits`): integrator_step_s at most 0.4 rad (DOP853)
+    or 0.1 rad (RK4) of the lowest orbit the box allows, max_thrust_n at most
+    gravity at the floor on the dry mass (~1 g), drag resolved at the floor
+    (h rho B v <= 1 at the top of density_scale_range), and every start
+    orbit's perigee above the floor (eccentricity_max < 0.034 at the
+    defaults). A rejected `reset(options=...)` (a dict; each value a real
+    number in its range) changes nothing, not even the random stream.
+    `render_mode` is "rgb_array" (the orbit, the tracked error against the
+    band, delta-v spent against drag delta-v) or "human".
 
     ## Version History
 
-    - v0: initial version.
+    - v0: initial version. Since then, without a version bump (scores of valid
+      v0 scenarios are unchanged but for the terminal step below): every kwarg
+      has a physical range and must be a real number; re-entry is checked
+      after every integrator step, with the air held at its floor density
+      below the floor; the tracking term saturates at the outer box; start
+      orbits keep their perigee above the floor; a rejected reset leaves the
+      random stream untouched.
     """
 
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 30}  # noqa: RUF012 (gymnasium's convention)
@@ -199,8 +226,9 @@ class OrbitKeepEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[NDArray[np.float32], dict[str, Any]]:
+        pinned = check_options(self.config, options)  # before seeding: a rejected reset changes nothing
         super().reset(seed=seed)
-        draws = draw_scenario(self.np_random, self.config, options)
+        draws = draw_scenario(self.np_random, self.config, pinned)
         reset_one(self._sim, self._cfg, draws, self._obs, self._info)
         self._has_reset = True
         if self.render_mode is not None:
@@ -212,9 +240,7 @@ class OrbitKeepEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
     def step(self, action: Any) -> tuple[NDArray[np.float32], SupportsFloat, bool, bool, dict[str, Any]]:
         if not self._has_reset:
             raise gym.error.ResetNeeded("Call reset() before step().")
-        act = np.asarray(action, dtype=np.float64)
-        if act.shape != (3,):
-            raise ValueError(f"action: expected shape (3,) (RTN thrust fractions), got {act.shape}")
+        act = as_actions(action, (3,), check_finite=False)
         if step_one(self._sim, act, self._cfg, self._table, self._obs, self._info) != OK:
             raise ValueError(f"action: must be finite, got {action!r}; the state is unchanged")
         if self.render_mode is not None:

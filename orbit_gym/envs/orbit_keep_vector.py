@@ -12,6 +12,9 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 from numpy.typing import NDArray
 
+from orbit_gym._threading import PARALLEL_LOCK, run_parallel
+
+from .actions import as_actions
 from .config import OrbitKeepConfig
 from .kernel import (
     C_DT,
@@ -22,12 +25,13 @@ from .kernel import (
     N_INFO,
     N_OBS,
     N_SIM,
+    evaluations_per_step,
     pack_config,
     reset_rows,
     step_batch,
 )
 from .orbit_keep import history_record, observation_bounds
-from .scenario import draw_scenario
+from .scenario import Pinned, check_options, draw_scenario
 
 _IN_BAND = INFO_KEYS.index("in_band")
 
@@ -73,6 +77,7 @@ class OrbitKeepVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDA
             raise ValueError(f"render_mode: must be None or 'rgb_array' for the vector env (got {render_mode!r})")
         self.config = OrbitKeepConfig.from_kwargs(**kwargs)
         self._cfg, self._table = pack_config(self.config)
+        self._parallel = run_parallel(int(num_envs), evaluations_per_step(self._cfg))
         dt = self._cfg[C_DT]
         if max_episode_steps is None:
             max_episode_steps = round(self.config.episode_days * 86400.0 / dt)
@@ -113,25 +118,31 @@ class OrbitKeepVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDA
     ) -> tuple[NDArray[np.float32], dict[str, Any]]:
         """Reset every sub-env (or those in `options["reset_mask"]`); sub-env i takes seed + i."""
         n = self.num_envs
-        options = dict(options) if options else {}
-        mask = options.pop("reset_mask", None)
+        # Everything is checked before a generator is touched: a rejected reset changes nothing.
+        pinned = check_options(self.config, options, ignore=("reset_mask",))
+        mask = options.get("reset_mask") if options is not None else None
         if mask is None:
             mask = self._all
         elif not (isinstance(mask, np.ndarray) and mask.dtype == np.bool_ and mask.shape == (n,) and mask.any()):
             raise ValueError(f"options['reset_mask']: must be a bool array of shape ({n},) with a True value")
         if seed is None:
             seeds: Sequence[int | None] = [None] * n
-        elif isinstance(seed, int | np.integer):
+        elif isinstance(seed, int | np.integer) and not isinstance(seed, bool | np.bool_):
             seeds = [int(seed) + i for i in range(n)]
         else:
+            if isinstance(seed, str | bytes | bool | np.bool_) or not hasattr(seed, "__len__"):
+                raise ValueError(f"seed: must be None, an int or a list of num_envs = {n} seeds (got {seed!r})")
             seeds = list(seed)
             if len(seeds) != n:
                 raise ValueError(f"seed: a list of seeds must have num_envs = {n} entries (got {len(seeds)})")
         rows = np.flatnonzero(mask)
-        for i in rows.tolist():
-            if seeds[i] is not None or self._rngs[i] is None:
-                self._rngs[i], _ = seeding.np_random(seeds[i])
-        self._reset_rows(rows, options)
+        rngs = {i: seeding.np_random(seeds[i])[0] for i in rows.tolist() if seeds[i] is not None}
+        for i in rows.tolist():  # seeded after every seed was accepted by seeding.np_random
+            if i in rngs:
+                self._rngs[i] = rngs[i]
+            elif self._rngs[i] is None:
+                self._rngs[i], _ = seeding.np_random(None)
+        self._reset_rows(rows, pinned)
         self._autoreset[rows] = False
         self._has_reset = True
         return self._obs.copy(), self._infos(mask)
@@ -141,15 +152,12 @@ class OrbitKeepVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDA
     ) -> tuple[NDArray[np.float32], NDArray[np.float64], NDArray[np.bool_], NDArray[np.bool_], dict[str, Any]]:
         if not self._has_reset:
             raise RuntimeError("Call reset() before step().")
-        a = np.asarray(actions, dtype=np.float64)
-        if a.shape != (self.num_envs, 3):
-            raise ValueError(f"actions: expected shape ({self.num_envs}, 3) (RTN thrust fractions), got {a.shape}")
-        if not np.isfinite(a).all():
-            raise ValueError("actions: must be finite (got NaN or inf); the state is unchanged")
+        a = as_actions(actions, (self.num_envs, 3), "actions")
         next_step = self.autoreset_mode == AutoresetMode.NEXT_STEP
         restarting = self._autoreset  # only NEXT_STEP ever sets it: sub-envs that finished last step
         active = ~restarting
-        step_batch(self._sim, a, active, self._cfg, self._table, self._obs, self._info)
+        with PARALLEL_LOCK:
+            step_batch(self._sim, a, active, self._cfg, self._table, self._obs, self._info, self._parallel)
         self._steps += active
         rewards = np.where(active, self._info[:, I_REWARD], 0.0)
         terminated = active & (self._info[:, I_TERMINATED] > 0.5)
@@ -173,10 +181,10 @@ class OrbitKeepVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDA
         infos.update(self._infos(self._all))
         return self._obs.copy(), rewards, terminated, truncated, infos
 
-    def _reset_rows(self, rows: NDArray[np.int64], options: dict[str, Any]) -> None:
+    def _reset_rows(self, rows: NDArray[np.int64], pinned: Pinned) -> None:
         draws = np.empty((len(rows), N_DRAWS))
         for k, i in enumerate(rows):
-            draws[k] = draw_scenario(self._rngs[i], self.config, options)  # type: ignore[arg-type]
+            draws[k] = draw_scenario(self._rngs[i], self.config, pinned)  # type: ignore[arg-type]
         reset_rows(self._sim, rows.astype(np.int64), self._cfg, draws, self._obs, self._info)
         self._steps[rows] = 0
         if self.render_mode:

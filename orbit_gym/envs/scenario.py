@@ -1,4 +1,9 @@
-"""Per-episode randomisation of OrbitKeep: drawn from a generator given by the env (its np_random)."""
+"""Per-episode randomisation of OrbitKeep: drawn from a generator given by the env (its np_random).
+
+`check_options` validates `reset(options=...)` completely before anything is
+drawn or re-seeded, so a rejected reset leaves the env (and its random
+stream) exactly as it was.
+"""
 
 from __future__ import annotations
 
@@ -9,9 +14,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from orbit_gym.physics import R_EARTH
 from orbit_gym.physics._validation import finite_scalar
 
-from .config import OrbitKeepConfig
+from .config import ECCENTRICITY_LIMIT, SCALE_RANGE, OrbitKeepConfig
 from .kernel import D_ARG_LAT, D_ARGP, D_ECC, D_OFFSET, D_RAAN, D_RHO, N_DRAWS
 
 RESET_OPTIONS = {
@@ -24,14 +30,45 @@ RESET_OPTIONS = {
 }
 """`reset(options=...)` keys that pin a scenario value (units in the names), and their slot."""
 
+Pinned = dict[int, float]
+"""Validated reset options: draw slot -> value."""
 
-def draw_scenario(
-    rng: np.random.Generator, config: OrbitKeepConfig, options: Mapping[str, Any] | None = None
-) -> NDArray[np.float64]:
-    """Scenario draws (indices `kernel.D_*`) for one episode.
 
-    Every value is drawn, in a fixed order, even when `options` pins it, so
-    pinning one value leaves the others as they would have been.
+def check_options(config: OrbitKeepConfig, options: Any, ignore: tuple[str, ...] = ()) -> Pinned:
+    """The scenario values `options` pins, checked; ValueError naming the option otherwise.
+
+    `options` is None or a mapping of `RESET_OPTIONS` keys (keys in `ignore`
+    are left to the caller, e.g. the vector env's "reset_mask").
+    """
+    if options is None:
+        return {}
+    if not isinstance(options, Mapping):
+        raise ValueError(f"options: must be a dict or None (got {type(options).__name__})")
+    pinned: Pinned = {}
+    for key, value in options.items():
+        if key in ignore:
+            continue
+        if key not in RESET_OPTIONS:
+            raise ValueError(f"options: unknown key {key!r}; valid: {', '.join(RESET_OPTIONS)}")
+        pinned[RESET_OPTIONS[key]] = _check_option(key, value, config)
+    if D_ECC in pinned:
+        # Perigee above the floor: against the pinned offset, or the lowest one a reset can draw.
+        offset = pinned.get(D_OFFSET, -config.initial_offset_fraction * config.band_m)
+        a = R_EARTH + config.target_altitude_km * 1e3 + offset
+        e_limit = 1.0 - (R_EARTH + config.reentry_altitude_km * 1e3) / a
+        if not pinned[D_ECC] < e_limit:
+            raise ValueError(
+                f"options['eccentricity']: must be below {e_limit:.6g} here, where the perigee a (1 - e) of "
+                f"the start orbit reaches reentry_altitude_km (got {pinned[D_ECC]!r})"
+            )
+    return pinned
+
+
+def draw_scenario(rng: np.random.Generator, config: OrbitKeepConfig, pinned: Pinned) -> NDArray[np.float64]:
+    """Scenario draws (indices `kernel.D_*`) for one episode, with the `pinned` values of `check_options`.
+
+    Every value is drawn, in a fixed order, even when pinned, so pinning one
+    value leaves the others as they would have been.
     """
     lo, hi = config.density_scale_range
     u = rng.random(N_DRAWS)  # one call: a reset costs microseconds, and each generator call ~1 us
@@ -43,20 +80,23 @@ def draw_scenario(
     draws[D_ARG_LAT] = phase * u[3]
     draws[D_RAAN] = phase * u[4]
     draws[D_ARGP] = phase * u[5]
-    for key, value in (options or {}).items():
-        if key not in RESET_OPTIONS:
-            raise ValueError(f"options: unknown key {key!r}; valid: {', '.join(RESET_OPTIONS)}")
-        draws[RESET_OPTIONS[key]] = _check_option(key, value, config)
+    for slot, value in pinned.items():
+        draws[slot] = value
     return draws
 
 
 def _check_option(key: str, value: Any, config: OrbitKeepConfig) -> float:
-    x = finite_scalar(f"options[{key!r}]", value)
-    if key == "density_scale" and x <= 0.0:
-        raise ValueError(f"options['density_scale']: must be > 0 (got {value!r})")
-    if key == "eccentricity" and not 0.0 <= x < 0.05:
-        raise ValueError(f"options['eccentricity']: must be in [0, 0.05) (got {value!r})")
+    name = f"options[{key!r}]"
+    if isinstance(value, bool | np.bool_) or not isinstance(value, int | float | np.integer | np.floating):
+        raise ValueError(f"{name}: must be a real number (got {value!r} of type {type(value).__name__})")
+    x = finite_scalar(name, value)
+    if key == "density_scale" and not SCALE_RANGE.low <= x <= SCALE_RANGE.high:
+        raise ValueError(f"{name}: must be in {SCALE_RANGE.text()} (got {value!r})")
+    if key == "eccentricity" and not 0.0 <= x < ECCENTRICITY_LIMIT:
+        raise ValueError(f"{name}: must be in [0, {ECCENTRICITY_LIMIT}) (got {value!r})")
     box = config.box_multiple * config.band_m
     if key == "sma_offset_m" and abs(x) >= box:
-        raise ValueError(f"options['sma_offset_m']: must be inside the outer box, |offset| < {box:g} m (got {value!r})")
+        raise ValueError(f"{name}: must be inside the outer box, |offset| < {box:g} m (got {value!r})")
+    if key.endswith("_rad") and abs(x) > 1e6:
+        raise ValueError(f"{name}: must be an angle in [-1e6, 1e6] rad (got {value!r})")
     return x

@@ -1,7 +1,9 @@
 """orbit_gym.physics: LEO orbital mechanics in SI units (numpy + numba; no gym, no torch).
 
-The public API contract (DESIGN.md): constants, rv <-> elements, anomalies,
-frames, atmospheres, `ForceModel` and `propagate`.
+The public API: constants, rv <-> elements, anomalies,
+frames, atmospheres, `ForceModel` and `propagate` (which raises
+`ReentryError` below its floor; `limits` holds where a fixed step stops
+describing the physics).
 """
 
 from __future__ import annotations
@@ -37,7 +39,7 @@ from .elements import (
 )
 from .frames import local_orbital_matrix, lvlh_matrix, rot313, rtn_matrix
 from .kepler import kepler_propagate
-from .propagator import DEFAULT_STEPS, ForceModel, propagate
+from .propagator import DEFAULT_STEPS, ForceModel, ReentryError, propagate
 
 __all__ = [
     "DEFAULT_STEPS",
@@ -52,6 +54,7 @@ __all__ = [
     "ForceModel",
     "OrbitalElements",
     "PiecewiseExponential",
+    "ReentryError",
     "angular_momentum",
     "apoapsis_radius",
     "coe_to_rv",

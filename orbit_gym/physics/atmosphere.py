@@ -11,6 +11,7 @@ Altitude is h = |r| - R_earth over a spherical Earth.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
 from typing import Any
@@ -78,6 +79,30 @@ def density_kernel(altitude: float, table: NDArray[np.float64]) -> float:
     return table[lo, 1] * math.exp(-(altitude - table[lo, 0]) / table[lo, 2])
 
 
+def floored_table(table: NDArray[np.float64], floor: float) -> NDArray[np.float64]:
+    """`table` [rows h0 m, rho0 kg/m^3, H m] with the density held at its `floor` [m] value below the floor.
+
+    Above the floor the density is the table's (to rounding); below it, where
+    a propagation stops (re-entry), it stays at rho(floor): the air below
+    would make the step that crosses the floor diverge (`physics.limits`),
+    and no state below the floor is propagated further. Cached per
+    (table, floor).
+    """
+    return _floored(table.tobytes(), table.shape[0], float(floor))
+
+
+@functools.lru_cache(maxsize=64)
+def _floored(raw: bytes, rows: int, floor: float) -> NDArray[np.float64]:
+    table = np.frombuffer(raw).reshape(rows, 3)
+    k = max(int(np.searchsorted(table[:, 0], floor, side="right")) - 1, 0)
+    rho_floor = density_kernel(floor, table)
+    below = (np.nextafter(floor, -math.inf), rho_floor, math.inf)  # applies below the floor: exp(-x / inf) = 1
+    at = (floor, rho_floor, table[k, 2])  # the row in force at the floor, rebased there
+    out = np.vstack([below, at, table[k + 1 :][table[k + 1 :, 0] > floor]])
+    out.flags.writeable = False
+    return out
+
+
 @njit(cache=True)
 def _density_many(altitude: NDArray[np.float64], table: NDArray[np.float64], scale: float) -> NDArray[np.float64]:
     out = np.empty_like(altitude)
@@ -92,7 +117,8 @@ class Atmosphere:
     table: NDArray[np.float64]
     """layer rows (h0 [m], rho0 [kg/m^3], H [m]), sorted by h0"""
     scale: float
-    """density scale factor [-] (solar activity moves LEO density by ~10x: PHYSICS.md)"""
+    """density scale factor [-]; solar activity moves LEO density by ~10x (NRLMSISE-00 global means at
+    400 km: ~7e-13 kg/m^3 at F10.7 = 70, ~1.2e-11 at 250)"""
 
     def _set_table(self, table: NDArray[np.float64]) -> None:
         positive_scalar("scale", self.scale)
@@ -155,4 +181,4 @@ class PiecewiseExponential(Atmosphere):
         self._set_table(VALLADO_TABLE)
 
 
-__all__ = ["VALLADO_TABLE", "Atmosphere", "Exponential", "PiecewiseExponential", "density_kernel"]
+__all__ = ["VALLADO_TABLE", "Atmosphere", "Exponential", "PiecewiseExponential", "density_kernel", "floored_table"]

@@ -185,7 +185,7 @@ def accelerations(
 def j2_potential(x: float, y: float, z: float, mu: float, re: float, j2: float) -> float:
     """Gravitational potential energy per unit mass with J2 [m^2/s^2].
 
-    U = -mu/r + mu J2 R^2 (3 z^2/r^2 - 1) / (2 r^3) (Vallado Eq. 8-18 truncated at J2; PHYSICS.md).
+    U = -mu/r + mu J2 R^2 (3 z^2/r^2 - 1) / (2 r^3) (Vallado Eq. 8-18 truncated at J2).
     """
     r2 = x * x + y * y + z * z
     r = math.sqrt(r2)
@@ -194,7 +194,7 @@ def j2_potential(x: float, y: float, z: float, mu: float, re: float, j2: float) 
 
 @njit(cache=True, error_model="numpy", inline="always")
 def j2_energy(y: NDArray[np.float64], mu: float, re: float, j2: float) -> float:
-    """Specific energy v^2/2 + U_J2 [m^2/s^2] of state `y`, conserved under two-body + J2 (PHYSICS.md)."""
+    """Specific energy v^2/2 + U_J2 [m^2/s^2] of state `y`, conserved under two-body + J2 (a static potential)."""
     return 0.5 * (y[3] * y[3] + y[4] * y[4] + y[5] * y[5]) + j2_potential(y[0], y[1], y[2], mu, re, j2)
 
 

@@ -130,12 +130,13 @@ _DOP_AB = np.vstack([_DOP_A, _DOP_B])  # the Butcher tableau's A with b as its l
 
 
 @njit(cache=True, error_model="numpy")
-def _rk4(y, n_steps, h, fm, table, rho_scale, t0, t1, t2, rtn):  # type: ignore[no-untyped-def]
+def _rk4(y, n_steps, h, fm, table, rho_scale, t0, t1, t2, rtn, r_min2):  # type: ignore[no-untyped-def]
     mu, cj, re, bc, w = fm
     x, yy, z, vx, vy, vz = y[0], y[1], y[2], y[3], y[4], y[5]
     hh = 0.5 * h
     h6 = h / 6.0
-    for _ in range(n_steps):
+    done = n_steps
+    for k in range(n_steps):
         a1x, a1y, a1z = acceleration(x, yy, z, vx, vy, vz, mu, cj, re, bc, w, table, rho_scale, t0, t1, t2, rtn)
         x2, y2, z2 = x + hh * vx, yy + hh * vy, z + hh * vz
         u2, v2, w2 = vx + hh * a1x, vy + hh * a1y, vz + hh * a1z
@@ -152,15 +153,20 @@ def _rk4(y, n_steps, h, fm, table, rho_scale, t0, t1, t2, rtn):  # type: ignore[
         vx += h6 * (a1x + 2.0 * (a2x + a3x) + a4x)
         vy += h6 * (a1y + 2.0 * (a2y + a3y) + a4y)
         vz += h6 * (a1z + 2.0 * (a2z + a3z) + a4z)
+        if not x * x + yy * yy + z * z >= r_min2:  # below the floor, or NaN
+            done = k + 1
+            break
     y[0], y[1], y[2], y[3], y[4], y[5] = x, yy, z, vx, vy, vz
+    return done
 
 
 @njit(cache=True, error_model="numpy")
-def _dop853(y, n_steps, h, fm, table, rho_scale, t0, t1, t2, rtn):  # type: ignore[no-untyped-def]
+def _dop853(y, n_steps, h, fm, table, rho_scale, t0, t1, t2, rtn, r_min2):  # type: ignore[no-untyped-def]
     mu, cj, re, bc, w = fm
     k = np.empty((_DOP_STAGES, 6))  # stage derivatives (velocity, acceleration)
     x, yy, z, vx, vy, vz = y[0], y[1], y[2], y[3], y[4], y[5]
-    for _ in range(n_steps):
+    done = n_steps
+    for n in range(n_steps):
         ax, ay, az = acceleration(x, yy, z, vx, vy, vz, mu, cj, re, bc, w, table, rho_scale, t0, t1, t2, rtn)
         k[0, 0], k[0, 1], k[0, 2], k[0, 3], k[0, 4], k[0, 5] = vx, vy, vz, ax, ay, az
         # Rows 1..11 of _DOP_AB build the stages; row 12 (the weights b) the 8th-order solution.
@@ -181,7 +187,11 @@ def _dop853(y, n_steps, h, fm, table, rho_scale, t0, t1, t2, rtn):  # type: igno
             else:
                 ax, ay, az = acceleration(sx, sy, sz, su, sv, sw, mu, cj, re, bc, w, table, rho_scale, t0, t1, t2, rtn)
                 k[s, 0], k[s, 1], k[s, 2], k[s, 3], k[s, 4], k[s, 5] = su, sv, sw, ax, ay, az
+        if not x * x + yy * yy + z * z >= r_min2:  # below the floor, or NaN
+            done = n + 1
+            break
     y[0], y[1], y[2], y[3], y[4], y[5] = x, yy, z, vx, vy, vz
+    return done
 
 
 @njit(cache=True, error_model="numpy")
@@ -197,15 +207,16 @@ def integrate(
     t1: float,
     t2: float,
     thrust_rtn: bool,
-) -> None:
-    """Advance state `y` (6,) [m, m/s] in place by `n_steps` steps of `h` [s].
+    r_min2: float = 0.0,
+) -> int:
+    """Advance state `y` (6,) [m, m/s] in place by up to `n_steps` steps of `h` [s]; returns the steps taken.
 
     `fm` = (mu, c_j2, R, B, omega) as `forces.unpack` gives it; thrust (t0, t1, t2) [m/s^2].
+    Stops after the first step that ends with |r|^2 < `r_min2` [m^2] (the floor) or a NaN position.
     """
     if method == RK4:
-        _rk4(y, n_steps, h, fm, table, rho_scale, t0, t1, t2, thrust_rtn)
-    else:
-        _dop853(y, n_steps, h, fm, table, rho_scale, t0, t1, t2, thrust_rtn)
+        return _rk4(y, n_steps, h, fm, table, rho_scale, t0, t1, t2, thrust_rtn, r_min2)
+    return _dop853(y, n_steps, h, fm, table, rho_scale, t0, t1, t2, thrust_rtn, r_min2)
 
 
 @njit(cache=True, error_model="numpy")
@@ -219,13 +230,11 @@ def integrate_one(
     rho_scale: float,
     thrust: NDArray[np.float64],
     thrust_rtn: bool,
-) -> None:
+    r_min2: float = 0.0,
+) -> int:
     """`integrate` with a packed parameter vector and a thrust array (3,)."""
-    integrate(y, n_steps, h, method, unpack(params), table, rho_scale, thrust[0], thrust[1], thrust[2], thrust_rtn)
-
-
-PARALLEL_MIN_BATCH = 64
-"""Batches at least this large are spread over numba's threads (below it, thread start-up costs more)."""
+    fm = unpack(params)
+    return integrate(y, n_steps, h, method, fm, table, rho_scale, thrust[0], thrust[1], thrust[2], thrust_rtn, r_min2)
 
 
 @njit(cache=True, parallel=True)
@@ -239,19 +248,41 @@ def integrate_batch(
     rho_scale: NDArray[np.float64],
     thrust: NDArray[np.float64],
     thrust_rtn: bool,
+    r_min2: float,
+    done: NDArray[np.int64],
+    parallel: bool,
 ) -> None:
-    """Advance `states` (N, 6) in place; `rho_scale` (N,), `thrust` (N, 3).
+    """Advance `states` (N, 6) in place; `rho_scale` (N,), `thrust` (N, 3); steps taken into `done` (N,).
 
-    Each row is `integrate_one`, so results do not depend on N or on the
-    number of threads.
+    Each row is `integrate_one` (stopping at the floor `r_min2` [m^2]), so
+    results depend neither on N, nor on `parallel` (rows over numba's
+    threads; callers decide with `orbit_gym._threading.run_parallel` and hold
+    its `PARALLEL_LOCK`), nor on the number of threads.
     """
     n = states.shape[0]
-    if n < PARALLEL_MIN_BATCH:
-        for i in range(n):
-            integrate_one(states[i], n_steps, h, method, params, table, rho_scale[i], thrust[i], thrust_rtn)
-    else:
+    if parallel:
         for i in prange(n):
-            integrate_one(states[i], n_steps, h, method, params, table, rho_scale[i], thrust[i], thrust_rtn)
+            done[i] = integrate_one(
+                states[i], n_steps, h, method, params, table, rho_scale[i], thrust[i], thrust_rtn, r_min2
+            )
+    else:
+        for i in range(n):
+            done[i] = integrate_one(
+                states[i], n_steps, h, method, params, table, rho_scale[i], thrust[i], thrust_rtn, r_min2
+            )
 
 
-__all__ = ["DOP853", "METHODS", "ORDER", "PARALLEL_MIN_BATCH", "RK4", "integrate", "integrate_batch", "integrate_one"]
+EVALUATIONS_PER_STEP: dict[str, int] = {"rk4": 4, "dop853": 12}
+"""force evaluations per step of each method"""
+
+
+__all__ = [
+    "DOP853",
+    "EVALUATIONS_PER_STEP",
+    "METHODS",
+    "ORDER",
+    "RK4",
+    "integrate",
+    "integrate_batch",
+    "integrate_one",
+]

@@ -10,11 +10,22 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
+from orbit_gym._threading import PARALLEL_LOCK, run_parallel
+
 from ._validation import finite_array, finite_scalar, nonnegative_scalar, positive_scalar
-from .atmosphere import Atmosphere
+from .atmosphere import Atmosphere, floored_table
 from .constants import J2_EARTH, MU_EARTH, OMEGA_EARTH, R_EARTH
 from .forces import N_PARAMS, P_BC, P_J2, P_MU, P_OMEGA, P_RE, accelerations, energy_sma_many
-from .integrators import METHODS, integrate_batch
+from .integrators import EVALUATIONS_PER_STEP, METHODS, integrate_batch
+from .limits import (
+    DRAG_FLOOR_ALTITUDE,
+    MAX_DRAG_STEP_RATE,
+    MAX_STEPS,
+    STEP_ANGLE,
+    drag_step_rate,
+    max_step,
+    max_thrust_acceleration,
+)
 
 DEFAULT_STEPS: dict[str, float] = {"rk4": 10.0, "dop853": 180.0}
 """Default integrator step [s] per method: each keeps a 400 km orbit (two-body + J2)
@@ -88,7 +99,7 @@ class ForceModel:
 
         Constant under two-body + J2 (unlike the osculating a, which swings by
         ~12 km twice an orbit at 400 km); moves only under drag and thrust
-        (PHYSICS.md). States (..., 6) [m, m/s].
+        (the energy integral of a static potential). States (..., 6) [m, m/s].
         """
         states, shape = _check_state(state)
         a = energy_sma_many(states, self.params[P_MU], self.params[P_RE], self.params[P_J2]).reshape(shape)
@@ -135,6 +146,47 @@ def _check_thrust(thrust: Any, shape: tuple[int, ...], frame: str) -> NDArray[np
     return np.ascontiguousarray(arr.reshape(n, 3))
 
 
+class ReentryError(RuntimeError):
+    """A propagated state fell below the floor (`min_altitude` of `propagate`).
+
+    Attributes (leading shape of the states given to `propagate`): `stopped`,
+    which states crossed the floor; `times` [s], how far each state was
+    propagated (the crossing step's end for those that stopped); `states`
+    (..., 6) [m, m/s], where each state was then. So a batch's re-entry times
+    can be read from one call.
+    """
+
+    def __init__(
+        self, message: str, stopped: NDArray[np.bool_], times: NDArray[np.float64], states: NDArray[np.float64]
+    ) -> None:
+        super().__init__(message)
+        self.stopped = stopped
+        self.times = times
+        self.states = states
+
+
+@njit(cache=True)
+def _lowest_radii(states: NDArray[np.float64], mu: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """(|r|, periapsis radius p / (1 + e)) [m] of states (N, 6); 0 for a rectilinear orbit."""
+    n = states.shape[0]
+    radius = np.empty(n)
+    periapsis = np.empty(n)
+    for i in range(n):
+        x, y, z, vx, vy, vz = states[i, 0], states[i, 1], states[i, 2], states[i, 3], states[i, 4], states[i, 5]
+        r = math.sqrt(x * x + y * y + z * z)
+        hx, hy, hz = y * vz - z * vy, z * vx - x * vz, x * vy - y * vx
+        ex = (vy * hz - vz * hy) / mu - x / r
+        ey = (vz * hx - vx * hz) / mu - y / r
+        ez = (vx * hy - vy * hx) / mu - z / r
+        radius[i] = r
+        periapsis[i] = (hx * hx + hy * hy + hz * hz) / mu / (1.0 + math.sqrt(ex * ex + ey * ey + ez * ez))
+    return radius, periapsis
+
+
+_EVALS_PER_CALL = 2**24
+"""Force evaluations per kernel call (~0.5 s): between calls Python sees Ctrl-C."""
+
+
 def propagate(
     state: Any,
     duration: float,
@@ -145,6 +197,7 @@ def propagate(
     thrust: Any = None,
     thrust_frame: str = "eci",
     density_scale: Any = None,
+    min_altitude: float | None = None,
 ) -> NDArray[np.float64]:
     """Final state (..., 6) [m, m/s] after `duration` [s] of motion under `force_model`.
 
@@ -156,6 +209,19 @@ def propagate(
     `density_scale` [-] (broadcasting to the states' leading shape) multiplies
     the atmosphere's own scale per satellite. States integrate independently:
     a batch gives bit for bit what its states give one at a time.
+
+    Limits (`orbit_gym.physics.limits`), each a ValueError naming the input:
+    a step may cover at most `STEP_ANGLE[method]` radians of a circular orbit
+    at the lowest radius an orbit reaches (0.1 rad for RK4, 0.4 for DOP853);
+    at most `MAX_STEPS` steps a call; every state must start at or above the
+    floor, and with drag the step must resolve the drag there
+    (h rho B v <= 1).
+
+    Re-entry: a state whose |r| - r_earth falls below `min_altitude` [m]
+    (default: 100 km, the Karman line, with drag; 0, the surface, without)
+    raises `ReentryError`, which holds how far every state got. Below
+    ~100 km a fixed step cannot follow the dense air, so the propagation must
+    stop there rather than return a diverged state.
     """
     fm = ForceModel() if force_model is None else force_model
     if not isinstance(fm, ForceModel):
@@ -178,12 +244,119 @@ def propagate(
     out = states.copy()
     if dur == 0.0:
         return out.reshape((*shape, 6))
-    n_steps = max(1, math.ceil(dur / h_max - 1e-9))
+    ratio = dur / h_max  # may overflow to inf
+    if not ratio <= MAX_STEPS:
+        raise ValueError(
+            f"duration: {dur:g} s in steps of at most {h_max:g} s needs {ratio:.3g} steps; "
+            f"one call takes at most {MAX_STEPS:.0e} (propagate in legs, or take a longer step)"
+        )
+    n_steps = max(1, math.ceil(ratio - 1e-9))
     h = dur / n_steps
-    integrate_batch(out, n_steps, h, METHODS[method], fm.params, fm.table, scale, thrust_arr, thrust_frame == "rtn")
+    r_floor = _floor_radius(fm, min_altitude)
+    _check_limits(states, fm, method, h, r_floor, float(scale.max()))
+
+    _check_thrust_limit(thrust_arr, r_floor, states, fm)
+    # Below the floor (where the propagation stops) the air is held at its floor density, so that the
+    # step crossing the floor stays finite (orbit_gym.physics.limits).
+    table = floored_table(fm.table, r_floor - fm.r_earth) if fm.params[P_BC] > 0.0 else fm.table
+    r_min2 = r_floor * r_floor
+    done = np.zeros(states.shape[0], dtype=np.int64)
+    taken = 0
+    evals = EVALUATIONS_PER_STEP[method]
+    per_call = max(1, _EVALS_PER_CALL // (evals * states.shape[0]))
+    rtn = thrust_frame == "rtn"
+    while taken < n_steps:
+        chunk = min(per_call, n_steps - taken)
+        parallel = run_parallel(states.shape[0], chunk * evals)
+        with PARALLEL_LOCK:
+            integrate_batch(
+                out, chunk, h, METHODS[method], fm.params, table, scale, thrust_arr, rtn, r_min2, done, parallel
+            )
+        if np.any(done < chunk):
+            times = (taken + done).astype(np.float64) * h
+            _raise_stopped(out, shape, times, done < chunk, r_floor, fm.r_earth)
+        taken += chunk
     if _state_problem(out) != 0:
         raise FloatingPointError("propagate: the integration gave a non-finite state (r reached 0, or it diverged)")
     return out.reshape((*shape, 6))
 
 
-__all__ = ["DEFAULT_STEPS", "ForceModel", "propagate"]
+def _floor_radius(fm: ForceModel, min_altitude: float | None) -> float:
+    """The floor radius [m]: r_earth + min_altitude (default: 100 km with drag, else the surface)."""
+    if min_altitude is None:
+        return fm.r_earth + (DRAG_FLOOR_ALTITUDE if fm.params[P_BC] > 0.0 else 0.0)
+    alt = finite_scalar("min_altitude", min_altitude, "m")
+    if alt < -fm.r_earth:
+        raise ValueError(f"min_altitude: must be >= -r_earth = {-fm.r_earth:g} m (a floor radius >= 0; got {alt!r})")
+    return fm.r_earth + alt
+
+
+def _check_limits(
+    states: NDArray[np.float64], fm: ForceModel, method: str, h: float, r_floor: float, scale: float
+) -> None:
+    """The limits of `orbit_gym.physics.limits` for states (N, 6) integrated with steps of h [s]."""
+    mu, re = fm.params[P_MU], fm.params[P_RE]
+    radius, periapsis = _lowest_radii(states, mu)
+    low = int(np.argmin(radius))
+    if radius[low] < r_floor:
+        raise ValueError(
+            f"state: state {low} is at altitude {radius[low] - re:.6g} m, below the floor of "
+            f"{r_floor - re:.6g} m (min_altitude)"
+        )
+    lowest = np.maximum(periapsis, r_floor)
+    k = int(np.argmin(lowest))
+    limit = max_step(method, float(lowest[k]), mu)
+    if h > limit:
+        raise ValueError(
+            f"step: {h:.6g} s covers more than {STEP_ANGLE[method]} rad of orbit at the lowest radius of state {k} "
+            f"({lowest[k] - re:.6g} m altitude), where the most a {method!r} step may take is {limit:.6g} s: "
+            "a longer fixed step no longer follows the orbit"
+        )
+    if fm.params[P_BC] > 0.0:
+        alt = r_floor - re
+        rate = drag_step_rate(h, alt, fm.table, scale, fm.params[P_BC], re, mu)
+        if rate > MAX_DRAG_STEP_RATE:
+            raise ValueError(
+                f"min_altitude: at {alt:.6g} m the drag slows the satellite with an e-folding time of "
+                f"{2.0 * h / rate:.3g} s, shorter than twice the step ({h:.6g} s): a fixed step cannot follow "
+                "it there; raise min_altitude or shorten the step"
+            )
+
+
+def _check_thrust_limit(
+    thrust: NDArray[np.float64], r_floor: float, states: NDArray[np.float64], fm: ForceModel
+) -> None:
+    """Thrust no stronger than gravity at the floor (or the lowest start radius): ValueError otherwise."""
+    if not np.any(thrust):
+        return
+    radius = max(r_floor, float(np.sqrt(np.min(np.sum(states[:, :3] ** 2, axis=1)))) if r_floor <= 0 else r_floor)
+    limit = max_thrust_acceleration(radius, fm.params[P_MU])
+    largest = float(np.sqrt(np.max(np.sum(thrust * thrust, axis=1))))
+    if largest > limit:
+        raise ValueError(
+            f"thrust: {largest:.4g} m/s^2 is more than gravity at the floor ({limit:.4g} m/s^2): a thrust "
+            "that strong is a launch, not an orbit, and a fixed step cannot follow it"
+        )
+
+
+def _raise_stopped(
+    out: NDArray[np.float64],
+    shape: tuple[int, ...],
+    times: NDArray[np.float64],
+    stopped: NDArray[np.bool_],
+    r_floor: float,
+    r_earth: float,
+) -> None:
+    first = int(np.flatnonzero(stopped)[0])
+    if not np.all(np.isfinite(out[first])):
+        raise FloatingPointError("propagate: the integration gave a non-finite state (r reached 0, or it diverged)")
+    raise ReentryError(
+        f"propagate: state {first} fell below the floor ({r_floor - r_earth:.6g} m altitude) after "
+        f"{times[first]:.6g} s; {int(stopped.sum())} of {stopped.size} states re-entered",
+        stopped.reshape(shape),
+        times.reshape(shape),
+        out.reshape((*shape, 6)).copy(),
+    )
+
+
+__all__ = ["DEFAULT_STEPS", "ForceModel", "ReentryError", "propagate"]

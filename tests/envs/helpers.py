@@ -39,3 +39,10 @@ def rollout(env: gym.Env, actions: np.ndarray, seed: int) -> tuple[np.ndarray, n
             obs, info = env.reset()
             observations.append(obs)
     return np.array(observations), np.array(rewards), infos
+
+
+def all_finite(obs: Any, reward: Any, info: dict[str, Any]) -> bool:
+    """Whether the observation, the reward and every info value (not the `_key` masks) are finite."""
+    values = [np.asarray(obs, dtype=np.float64), np.asarray(reward, dtype=np.float64)]
+    values += [np.asarray(v, dtype=np.float64) for k, v in info.items() if not k.startswith("_")]
+    return all(bool(np.all(np.isfinite(v))) for v in values)

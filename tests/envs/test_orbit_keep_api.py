@@ -120,7 +120,7 @@ def test_reset_options_pin_the_scenario() -> None:
     assert math.atan2(obs_a[3], obs_a[4]) == pytest.approx(1.0, abs=1e-6)
     with pytest.raises(ValueError, match="options: unknown key 'solar_flux'"):
         env.reset(options={"solar_flux": 150})
-    with pytest.raises(ValueError, match=r"options\['density_scale'\]: must be > 0"):
+    with pytest.raises(ValueError, match=r"options\['density_scale'\]: must be in \[0.01, 100\]"):
         env.reset(options={"density_scale": -1.0})
 
 
@@ -176,15 +176,15 @@ def test_out_of_range_actions_are_clipped_then_norm_limited() -> None:
 @pytest.mark.parametrize(
     ("kwargs", "message"),
     [
-        ({"wet_mass_kg": -100.0}, r"wet_mass_kg: must be > 0"),
+        ({"wet_mass_kg": -100.0}, r"wet_mass_kg: must be in \[0.1, 1e\+06\] kg \(got -100.0\)"),
         ({"target_altitude_km": 100.0}, r"target_altitude_km: the outer box reaches down to .* reentry_altitude_km"),
-        ({"band_m": 0.0}, r"band_m: must be > 0"),
-        ({"band_m": -5.0}, r"band_m: must be > 0"),
+        ({"band_m": 0.0}, r"band_m: must be in \[1, 100000\] m"),
+        ({"band_m": -5.0}, r"band_m: must be in \[1, 100000\] m"),
         ({"propellant_kg": 200.0}, r"propellant_kg: must be in \[0, wet_mass_kg = 100.0\)"),
-        ({"integrator_step_s": 900.0}, r"integrator_step_s: must be in \(0, decision_interval_s = 600.0\]"),
+        ({"integrator_step_s": 900.0}, r"integrator_step_s: must be in \[1, decision_interval_s = 600\] s"),
         ({"integrator": "euler"}, r"integrator: must be one of \('rk4', 'dop853'\)"),
-        ({"density_scale_range": (2.0, 1.0)}, r"density_scale_range: must satisfy 0 < low <= high"),
-        ({"max_thrust_n": math.nan}, r"max_thrust_n: must be > 0"),
+        ({"density_scale_range": (2.0, 1.0)}, r"density_scale_range: must satisfy low <= high"),
+        ({"max_thrust_n": math.nan}, r"max_thrust_n: must be in \[1e-06, 10000\] N \(got nan\)"),
         ({"thrust_newtons": 1.0}, r"unknown parameter\(s\) \['thrust_newtons'\]; valid: j2, drag"),
         ({"render_mode": "ansi"}, r"render_mode: must be None or one of"),
     ],

@@ -34,7 +34,8 @@ def _decay_rate(env) -> tuple[float, float]:  # type: ignore[no-untyped-def]
 
 
 def test_uncontrolled_decay_matches_the_analytic_rate_and_leaves_the_band() -> None:
-    # da/dt = -rho B sqrt(mu a) (PHYSICS.md) assumes still air: there the env agrees to < 1 %.
+    # da/dt = -rho B sqrt(mu a) (Gauss's da/dt = 2 a^2 v T / mu with T = -rho B v^2 / 2) assumes still air:
+    # there the env agrees to < 1 %.
     measured, analytic = _decay_rate(make(rotating_atmosphere=False))
     assert measured == pytest.approx(analytic, rel=0.02)
     # The default co-rotating air blows along with a prograde orbit and slows the decay by ~7 % at 51.6 deg.

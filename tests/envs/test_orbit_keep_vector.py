@@ -10,7 +10,6 @@ from gymnasium.vector import AutoresetMode
 from gymnasium.wrappers.vector import RecordEpisodeStatistics
 
 from orbit_gym.envs import OrbitKeepVectorEnv
-from orbit_gym.envs.kernel import PARALLEL_MIN_ENVS
 
 N, HORIZON = 4, 30
 
@@ -121,15 +120,16 @@ def test_record_episode_statistics_works_on_the_native_env() -> None:
     assert list(infos["episode"]["l"]) == [10, 10]
 
 
-def test_results_do_not_depend_on_the_thread_count() -> None:
-    n = PARALLEL_MIN_ENVS
+def test_results_do_not_depend_on_the_parallel_path_or_the_thread_count() -> None:
+    n = 64
     actions = np.random.default_rng(0).uniform(-1, 1, (5, n, 3))
     runs = []
     previous = numba.get_num_threads()
     try:
-        for threads in sorted({1, numba.config.NUMBA_NUM_THREADS}):
+        for parallel, threads in [(False, previous), *((True, t) for t in sorted({1, numba.config.NUMBA_NUM_THREADS}))]:
             numba.set_num_threads(threads)
             env = OrbitKeepVectorEnv(n)
+            env._parallel = parallel  # small batches run serially by default (orbit_gym._threading)
             env.reset(seed=3)
             runs.append([env.step(a)[0] for a in actions])
     finally:
@@ -139,6 +139,12 @@ def test_results_do_not_depend_on_the_thread_count() -> None:
     single.reset(seed=3 + n - 1)
     for k, a in enumerate(actions):
         assert np.array_equal(single.step(a[-1])[0], runs[0][k][-1])
+
+
+def test_large_batches_go_parallel_small_ones_do_not() -> None:
+    assert not OrbitKeepVectorEnv(256)._parallel
+    assert OrbitKeepVectorEnv(4096)._parallel
+    assert OrbitKeepVectorEnv(512, integrator="rk4", integrator_step_s=10.0)._parallel  # 60 RK4 substeps a row
 
 
 def test_render_returns_one_frame_per_sub_env() -> None:
@@ -187,5 +193,5 @@ def test_bad_vector_arguments_fail() -> None:
         OrbitKeepVectorEnv(2, autoreset_mode="disabled")
     with pytest.raises(ValueError, match="max_episode_steps: must be an integer >= 1"):
         OrbitKeepVectorEnv(2, max_episode_steps=0)
-    with pytest.raises(ValueError, match="band_m: must be > 0"):
+    with pytest.raises(ValueError, match=r"band_m: must be in \[1, 100000\] m"):
         gym.make_vec("OrbitKeep-v0", num_envs=2, band_m=-1.0)

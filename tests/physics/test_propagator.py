@@ -23,7 +23,7 @@ from orbit_gym.physics import (
     rv_to_coe,
     specific_energy,
 )
-from orbit_gym.physics.integrators import ORDER, PARALLEL_MIN_BATCH, integrate_batch, integrate_one
+from orbit_gym.physics.integrators import ORDER, integrate_batch, integrate_one
 
 from .helpers import leo_state, state_from_elements
 
@@ -108,7 +108,7 @@ def test_lecture_escape_at_escape_speed_is_parabolic_and_recedes() -> None:
     el = rv_to_coe(x0[:3], x0[3:], mu)
     assert abs(el.e - 1.0) < 1e-12 and el.a == math.inf
     assert abs(specific_energy(x0[:3], x0[3:], mu)) < 1e-8 * mu / r0
-    fm = ForceModel(mu=mu, j2=0.0)
+    fm = ForceModel(mu=mu, r_earth=r0, j2=0.0)  # the lecture's planet, launched from its surface
     traj = _trajectory(x0, np.linspace(100.0, 43200.0, 432), fm)
     radii = np.linalg.norm(traj[:, :3], axis=1)
     assert np.all(np.diff(radii) > 0) and radii[0] > r0
@@ -121,7 +121,7 @@ def test_lecture_escape_at_11_2_km_s_is_bound_and_conserves_energy() -> None:
     x0 = np.array([r0, 0.0, 0.0, v / math.sqrt(2), v / math.sqrt(2), 0.0])
     el = rv_to_coe(x0[:3], x0[3:], mu)
     assert el.e < 1.0 and el.a > 0
-    fm = ForceModel(mu=mu, j2=0.0)
+    fm = ForceModel(mu=mu, r_earth=r0, j2=0.0)
     # The default step is set for LEO; this orbit dives to r = 6000 km at 11 km/s, so take 60 s DOP853.
     final = propagate(x0, 43200.0, fm, method="dop853", step=60.0)
     e0, e1 = specific_energy(x0[:3], x0[3:], mu), specific_energy(final[:3], final[3:], mu)
@@ -133,7 +133,8 @@ def test_lecture_escape_at_11_2_km_s_is_bound_and_conserves_energy() -> None:
 
 
 def test_drag_decay_matches_the_circular_orbit_rate() -> None:
-    # da/dt = -rho B sqrt(mu a) (PHYSICS.md) for a circular orbit in a non-rotating atmosphere.
+    # da/dt = -rho B sqrt(mu a) (Gauss's da/dt = 2 a^2 v T / mu, T = -rho B v^2 / 2) for a circular orbit
+    # in a non-rotating atmosphere.
     atm, bc = PiecewiseExponential(), 0.022
     fm = ForceModel(j2=0.0, atmosphere=atm, ballistic_coefficient=bc, rotating_atmosphere=False)
     state = leo_state(420e3, 51.6)
@@ -196,7 +197,7 @@ def test_energy_sma_is_constant_under_j2_while_osculating_a_swings() -> None:
     a_e = fm.energy_sma(traj)
     a_osc = rv_to_coe(traj[:, :3], traj[:, 3:]).a
     assert np.ptp(a_e) < 0.01  # < 1 cm over the day
-    assert 8e3 < np.ptp(a_osc) < 16e3  # ~12 km peak to peak (PHYSICS.md)
+    assert 8e3 < np.ptp(a_osc) < 16e3  # ~12 km peak to peak at 400 km, 51.6 deg
 
 
 # --- thrust -------------------------------------------------------------------------------
@@ -252,18 +253,19 @@ def test_batch_is_bit_identical_to_single_states(method: str) -> None:
 
 def test_parallel_batch_does_not_depend_on_thread_count() -> None:
     fm = ForceModel(atmosphere=PiecewiseExponential(), ballistic_coefficient=0.022)
-    states, thrust = _batch(PARALLEL_MIN_BATCH)
+    states, thrust = _batch(64)
     scale = np.ones(len(states))
     one_by_one = states.copy()
     for i in range(len(states)):
-        integrate_one(one_by_one[i], 60, 10.0, 0, fm.params, fm.table, 1.0, thrust[i], True)
+        assert integrate_one(one_by_one[i], 60, 10.0, 0, fm.params, fm.table, 1.0, thrust[i], True) == 60
     previous = numba.get_num_threads()
     try:
-        for threads in sorted({1, numba.config.NUMBA_NUM_THREADS}):
+        for parallel, threads in [(False, previous), *((True, t) for t in sorted({1, numba.config.NUMBA_NUM_THREADS}))]:
             numba.set_num_threads(threads)
             out = states.copy()
-            integrate_batch(out, 60, 10.0, 0, fm.params, fm.table, scale, thrust, True)
-            assert np.array_equal(out, one_by_one), threads
+            done = np.zeros(len(states), dtype=np.int64)
+            integrate_batch(out, 60, 10.0, 0, fm.params, fm.table, scale, thrust, True, 0.0, done, parallel)
+            assert np.array_equal(out, one_by_one) and np.all(done == 60), (parallel, threads)
     finally:
         numba.set_num_threads(previous)
 
@@ -275,7 +277,7 @@ def test_leading_dimensions_are_kept() -> None:
     assert np.array_equal(out.reshape(6, 6), propagate(states, 600.0))
 
 
-@pytest.mark.parametrize(("method", "divisions"), [("rk4", (200, 400, 800)), ("dop853", (10, 20, 40))])
+@pytest.mark.parametrize(("method", "divisions"), [("rk4", (200, 400, 800)), ("dop853", (16, 32, 64))])
 def test_measured_convergence_order(method: str, divisions: tuple[int, ...]) -> None:
     state = leo_state(400e3, 51.6, raan=0.3)
     p = period(rv_to_coe(state[:3], state[3:]).a)

@@ -1,0 +1,52 @@
+"""Fuzzing over the whole documented kwarg and reset-option space, single and vector env (hypothesis, derandomised).
+
+Every observation, reward and info value is finite and every observation
+inside its space on every step, or the input is refused at construction or
+reset with a ValueError naming it (the contract in `fuzzing.py`).
+benchmarks/fuzz_env.py runs the same contract for 10^6 steps.
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+from typing import Any
+
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from orbit_gym.envs import parameter_names
+from orbit_gym.envs.config import RANGES
+
+from .fuzzing import FLAGS, env_kwargs, fuzz, reset_options
+
+TALLY: Counter[str] = Counter()
+
+
+@settings(max_examples=80, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(kwargs=env_kwargs(), options=reset_options(), seed=st.integers(0, 2**31 - 1))
+def test_single_env_fuzz(kwargs: dict[str, Any], options: dict[str, Any] | None, seed: int) -> None:
+    fuzz("single", kwargs, options, seed, 6000, TALLY, invalid_actions=True)
+
+
+@settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(
+    kwargs=env_kwargs(),
+    options=reset_options(),
+    seed=st.integers(0, 2**31 - 1),
+    kind=st.sampled_from(["vector64", "vector3"]),  # hypothesis favours the first: the parallel kernel
+)
+def test_vector_env_fuzz(kwargs: dict[str, Any], options: dict[str, Any] | None, seed: int, kind: str) -> None:
+    fuzz(kind, kwargs, options, seed, 20000, TALLY, invalid_actions=True)
+
+
+def test_the_fuzzers_ran_valid_configurations_of_both_kinds() -> None:
+    # Runs after the two fuzz tests (file order): the fuzzing must not be vacuous (~half the drawn
+    # configurations are valid; the rest check the refusals).
+    assert TALLY["configurations run (single)"] >= 20 and TALLY["configurations run (vector64)"] >= 5, TALLY
+    assert TALLY["configurations refused"] >= 10 and TALLY["steps"] >= 10_000, TALLY
+
+
+def test_the_fuzz_space_is_the_documented_one() -> None:
+    # Every numeric kwarg has a range the fuzzers draw from; the rest are flags and choices.
+    others = {*FLAGS, "atmosphere", "integrator", "density_scale_range"}
+    assert set(RANGES) | others == set(parameter_names())
