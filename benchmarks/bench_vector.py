@@ -48,7 +48,11 @@ def bare_kernel(env: OrbitKeepVectorEnv) -> Callable[[], None]:
     fm = ForceModel(atmosphere=PiecewiseExponential(), ballistic_coefficient=0.022)
     scale = env._sim[:, 11].copy()
     thrust = np.full((env.num_envs, 3), 5e-5)
-    return lambda: integrate_batch(states, 3, 200.0, DOP853, fm.params, fm.table, scale, thrust, True)
+    done = np.zeros(env.num_envs, dtype=np.int64)
+    parallel = env._parallel  # the env's own choice (orbit_gym._threading.run_parallel)
+    return lambda: integrate_batch(
+        states, 3, 200.0, DOP853, fm.params, fm.table, scale, thrust, True, 0.0, done, parallel
+    )
 
 
 def vector_vs_kernel(n: int, calls: int, repeats: int) -> tuple[float, float]:
