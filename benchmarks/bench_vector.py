@@ -25,6 +25,7 @@ import numpy as np
 import orbit_gym  # noqa: F401
 from orbit_gym.envs import OrbitKeepVectorEnv
 from orbit_gym.physics import ForceModel, PiecewiseExponential
+from orbit_gym.physics.forces import NO_EPHEMERIS
 from orbit_gym.physics.integrators import DOP853, integrate_batch
 
 
@@ -50,9 +51,8 @@ def bare_kernel(env: OrbitKeepVectorEnv) -> Callable[[], None]:
     thrust = np.full((env.num_envs, 3), 5e-5)
     done = np.zeros(env.num_envs, dtype=np.int64)
     parallel = env._parallel  # the env's own choice (orbit_gym._threading.run_parallel)
-    return lambda: integrate_batch(
-        states, 3, 200.0, DOP853, fm.params, fm.table, scale, thrust, True, 0.0, done, parallel
-    )
+    args = (fm.params, fm.table, scale, thrust, True, 0.0, done, parallel, 0.0, NO_EPHEMERIS, 0.0, 1.0)
+    return lambda: integrate_batch(states, 3, 200.0, DOP853, *args)
 
 
 def vector_vs_kernel(n: int, calls: int, repeats: int) -> tuple[float, float]:

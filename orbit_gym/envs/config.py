@@ -53,6 +53,9 @@ class OrbitKeepConfig:
     """'piecewise' (Vallado Table 8-4) or 'exponential' (the lecture's model fitted at the target altitude)"""
     rotating_atmosphere: bool = True
     """the air co-rotates with the Earth (v_rel = v - omega x r)"""
+    geodetic_height: bool = True
+    """density, altitude and the re-entry floor at the geodetic height over WGS-84 (False: |r| - R_EARTH, as
+    before; over a 51.6 deg orbit that is 0-13 km lower, +13.5 % density on average)"""
 
     # spacecraft
     wet_mass_kg: float = 100.0
@@ -117,7 +120,7 @@ class OrbitKeepConfig:
     def __post_init__(self) -> None:
         if self.extra:
             raise ValueError(f"unknown parameter(s) {sorted(self.extra)}; valid: {', '.join(parameter_names())}")
-        for name in _FLAGS:
+        for name in FLAGS:
             value = getattr(self, name)
             if not isinstance(value, bool | np.bool_):
                 raise ValueError(f"{name}: must be True or False (got {value!r})")
@@ -285,7 +288,7 @@ RANGES: dict[str, Range] = {
 }
 """Valid range of every numeric parameter (the cross-parameter limits are checked after these)."""
 
-_FLAGS = ("j2", "drag", "rotating_atmosphere", "randomize_phase")
+FLAGS = ("j2", "drag", "rotating_atmosphere", "randomize_phase", "geodetic_height")
 
 
 def _scale_range(value: Any) -> tuple[float, float]:

@@ -19,7 +19,14 @@ from numpy.typing import NDArray
 from orbit_gym.physics import G0, J2_EARTH, MU_EARTH, OMEGA_EARTH, R_EARTH
 from orbit_gym.physics.atmosphere import floored_table
 from orbit_gym.physics.element_kernels import coe2rv, rv2coe
-from orbit_gym.physics.forces import drag_along_velocity, energy_sma, j2_potential
+from orbit_gym.physics.forces import (
+    NO_EPHEMERIS,
+    above_floor,
+    density_height,
+    drag_along_velocity,
+    energy_sma,
+    j2_potential,
+)
 from orbit_gym.physics.integrators import EVALUATIONS_PER_STEP, METHODS, integrate
 
 from .config import OrbitKeepConfig
@@ -48,7 +55,8 @@ C_W_IN, C_W_TRACK, C_W_PROP, C_W_TERM, C_DV_SCALE, C_RATE_SCALE, C_E_SCALE, C_SM
     25,
 )
 C_PROP0 = 26
-N_CFG = 27
+C_GEODETIC = 27  # 1: density and altitude at the geodetic height over WGS-84, 0: at |r| - R
+N_CFG = 28
 
 # --- observation ---------------------------------------------------------------------------
 O_SMA, O_RATE, O_ECC, O_SIN_U, O_COS_U, O_PROP, O_TIME_LEFT, O_LAST = 0, 1, 2, 3, 4, 5, 6, 7
@@ -104,6 +112,7 @@ def pack_config(config: OrbitKeepConfig) -> tuple[NDArray[np.float64], NDArray[n
     cfg[C_CDA] = config.drag_coefficient * config.drag_area_m2 if config.drag else 0.0
     cfg[C_DRY] = wet - config.propellant_kg
     cfg[C_PROP0] = config.propellant_kg
+    cfg[C_GEODETIC] = 1.0 if config.geodetic_height else 0.0
     cfg[C_FMAX] = f_max
     cfg[C_VE] = config.isp_s * G0
     cfg[C_WET] = wet
@@ -131,6 +140,14 @@ def pack_config(config: OrbitKeepConfig) -> tuple[NDArray[np.float64], NDArray[n
 @njit(cache=True, error_model="numpy", inline="always")
 def _clip(x: float, lo: float, hi: float) -> float:
     return lo if x < lo else (hi if x > hi else x)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _force_model(cfg: NDArray[np.float64], bc: float) -> tuple[float, ...]:
+    """The `forces.unpack` tuple of the task's force model: two-body + J2 + drag, ballistic coefficient `bc`."""
+    mu, re = cfg[C_MU], cfg[C_RE]
+    c_j2 = 1.5 * cfg[C_J2] * mu * re * re
+    return (mu, c_j2, re, bc, cfg[C_OMEGA], cfg[C_GEODETIC], 2.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -174,7 +191,7 @@ def _fill_info(sim, cfg, a, e, step_dv, info) -> None:  # type: ignore[no-untype
     x, y, z = sim[0], sim[1], sim[2]
     err = a - cfg[C_A_TARGET]
     info[I_SMA] = err
-    info[I_ALT] = math.sqrt(x * x + y * y + z * z) - cfg[C_RE]
+    info[I_ALT] = density_height(x, y, z, math.sqrt(x * x + y * y + z * z), cfg[C_RE], cfg[C_GEODETIC])
     info[I_IN_BAND] = 1.0 if abs(err) <= cfg[C_BAND] else 0.0
     info[I_DV] = sim[S_DV]
     info[I_DRAG_DV] = sim[S_DRAG_DV]
@@ -253,34 +270,35 @@ def step_one(
         acc = step_dv / dt / norm  # mean acceleration: integrates to exactly the rocket equation's delta-v
         t0, t1, t2 = acc * u0, acc * u1, acc * u2
 
-    mu, re, j2, w = cfg[C_MU], cfg[C_RE], cfg[C_J2], cfg[C_OMEGA]
     bc = cfg[C_CDA] / (0.5 * (m0 + m1))
-    fm = (mu, 1.5 * j2 * mu * re * re, re, bc, w)
+    fm = _force_model(cfg, bc)
     n_sub = int(cfg[C_NSUB])
     h = dt / n_sub
     method = int(cfg[C_METHOD])
     rho = sim[S_RHO]
-    r_floor = cfg[C_R_FLOOR]
+    floor = cfg[C_R_FLOOR] - cfg[C_RE]
     y = sim[0:6]
     # Drag's delta-v along the velocity, by the trapezoid rule on the integrator's steps. The satellite
     # is checked after each step: below the floor the episode ends there; a step that breaks down (only
     # possible deep in the air, the config keeps the drag resolved above the floor) is undone.
     drag_dv = 0.0
-    g0 = drag_along_velocity(y, re, bc, w, table, rho) if bc > 0.0 else 0.0
+    g0 = drag_along_velocity(y, fm, table, rho) if bc > 0.0 else 0.0
     taken = 0
     fell = False
-    for _ in range(n_sub):
+    t_start = sim[S_TIME]
+    no_floor = -cfg[C_RE]  # integrate checks only for NaN: the floor is checked here, step by step
+    for k in range(n_sub):
         p0, p1, p2, p3, p4, p5 = y[0], y[1], y[2], y[3], y[4], y[5]
-        integrate(y, 1, h, method, fm, table, rho, t0, t1, t2, True, 0.0)
+        integrate(y, 1, h, method, fm, table, rho, t0, t1, t2, True, no_floor, t_start + k * h, NO_EPHEMERIS)
         if not _finite6(y):
             y[0], y[1], y[2], y[3], y[4], y[5] = p0, p1, p2, p3, p4, p5
             fell = True
             break
-        g1 = drag_along_velocity(y, re, bc, w, table, rho) if bc > 0.0 else 0.0
+        g1 = drag_along_velocity(y, fm, table, rho) if bc > 0.0 else 0.0
         drag_dv += 0.5 * h * (g0 + g1)
         g0 = g1
         taken += 1
-        if not y[0] * y[0] + y[1] * y[1] + y[2] * y[2] >= r_floor * r_floor:
+        if not above_floor(y[0], y[1], y[2], fm, floor):
             fell = True
             break
     elapsed = dt

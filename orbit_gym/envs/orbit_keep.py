@@ -62,8 +62,9 @@ class OrbitKeepEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
     spending as little delta-v as possible. The physics is `orbit_gym.physics`:
     Cowell propagation of two-body gravity + J2 + drag in an exponential-layer
     atmosphere (Vallado, *Fundamentals of Astrodynamics and Applications*,
-    Table 8-4) that co-rotates with the Earth, with fixed-step DOP853 at
-    200 s (~4 mm a day). Solar activity is unknown to the agent: each
+    Table 8-4) that co-rotates with the Earth, its density taken at the
+    geodetic height over WGS-84, with fixed-step DOP853 at 200 s (~4 mm a
+    day). Solar activity is unknown to the agent: each
     episode scales the density by a random factor in [0.3, 3].
 
     **Tracked quantity.** The osculating semi-major axis swings by ~12 km
@@ -163,6 +164,7 @@ class OrbitKeepEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
     | Argument | Default | Unit | Meaning |
     |---|---|---|---|
     | j2, drag, rotating_atmosphere | True | - | force-model switches |
+    | geodetic_height | True | - | density, altitude, floor at the geodetic height (False: radius - R_EARTH) |
     | atmosphere | "piecewise" | - | "piecewise" (Vallado Table 8-4) or "exponential" (fitted at the target) |
     | wet_mass_kg | 100 | kg | mass at the start, propellant included |
     | propellant_kg | 5 | kg | propellant at the start |
@@ -200,7 +202,10 @@ class OrbitKeepEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
       after every integrator step, with the air held at its floor density
       below the floor; the tracking term saturates at the outer box; start
       orbits keep their perigee above the floor; a rejected reset leaves the
-      random stream untouched.
+      random stream untouched. Density, `altitude_m` and the re-entry floor
+      are now at the geodetic height over WGS-84 (they were at |r| - R, 0-13 km
+      lower over a 51.6 deg orbit: +13.5 % density on average); decay is ~10 %
+      slower at 350-420 km. `geodetic_height=False` gives the previous physics.
     """
 
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 30}  # noqa: RUF012 (gymnasium's convention)

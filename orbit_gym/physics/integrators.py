@@ -19,7 +19,7 @@ import numpy as np
 from numba import njit, prange
 from numpy.typing import NDArray
 
-from .forces import acceleration, unpack
+from .forces import above_floor, acceleration, unpack
 
 RK4 = 0
 DOP853 = 1
@@ -129,31 +129,50 @@ _DOP_STAGES = 12
 _DOP_AB = np.vstack([_DOP_A, _DOP_B])  # the Butcher tableau's A with b as its last row
 
 
+_DOP_C = np.array(
+    (
+        0.0,
+        0.0526001519587677318785587544488,
+        0.0789002279381515978178381316732,
+        0.118350341907227396726757197510,
+        0.281649658092772603273242802490,
+        0.333333333333333333333333333333,
+        0.25,
+        0.307692307692307692307692307692,
+        0.651282051282051282051282051282,
+        0.6,
+        0.857142857142857142857142857142,
+        1.0,
+    )
+)
+"""The stage nodes c of DOP853 (SciPy's C), for time-dependent forces."""
+
+
 @njit(cache=True, error_model="numpy")
-def _rk4(y, n_steps, h, fm, table, rho_scale, t0, t1, t2, rtn, r_min2):  # type: ignore[no-untyped-def]
-    mu, cj, re, bc, w = fm
+def _rk4(y, n_steps, h, t, fm, table, rho_scale, t0, t1, t2, rtn, floor, eph):  # type: ignore[no-untyped-def]
     x, yy, z, vx, vy, vz = y[0], y[1], y[2], y[3], y[4], y[5]
     hh = 0.5 * h
     h6 = h / 6.0
     done = n_steps
     for k in range(n_steps):
-        a1x, a1y, a1z = acceleration(x, yy, z, vx, vy, vz, mu, cj, re, bc, w, table, rho_scale, t0, t1, t2, rtn)
+        tk = t + k * h
+        a1x, a1y, a1z = acceleration(x, yy, z, vx, vy, vz, tk, fm, table, rho_scale, t0, t1, t2, rtn, eph)
         x2, y2, z2 = x + hh * vx, yy + hh * vy, z + hh * vz
         u2, v2, w2 = vx + hh * a1x, vy + hh * a1y, vz + hh * a1z
-        a2x, a2y, a2z = acceleration(x2, y2, z2, u2, v2, w2, mu, cj, re, bc, w, table, rho_scale, t0, t1, t2, rtn)
+        a2x, a2y, a2z = acceleration(x2, y2, z2, u2, v2, w2, tk + hh, fm, table, rho_scale, t0, t1, t2, rtn, eph)
         x3, y3, z3 = x + hh * u2, yy + hh * v2, z + hh * w2
         u3, v3, w3 = vx + hh * a2x, vy + hh * a2y, vz + hh * a2z
-        a3x, a3y, a3z = acceleration(x3, y3, z3, u3, v3, w3, mu, cj, re, bc, w, table, rho_scale, t0, t1, t2, rtn)
+        a3x, a3y, a3z = acceleration(x3, y3, z3, u3, v3, w3, tk + hh, fm, table, rho_scale, t0, t1, t2, rtn, eph)
         x4, y4, z4 = x + h * u3, yy + h * v3, z + h * w3
         u4, v4, w4 = vx + h * a3x, vy + h * a3y, vz + h * a3z
-        a4x, a4y, a4z = acceleration(x4, y4, z4, u4, v4, w4, mu, cj, re, bc, w, table, rho_scale, t0, t1, t2, rtn)
+        a4x, a4y, a4z = acceleration(x4, y4, z4, u4, v4, w4, tk + h, fm, table, rho_scale, t0, t1, t2, rtn, eph)
         x += h6 * (vx + 2.0 * (u2 + u3) + u4)
         yy += h6 * (vy + 2.0 * (v2 + v3) + v4)
         z += h6 * (vz + 2.0 * (w2 + w3) + w4)
         vx += h6 * (a1x + 2.0 * (a2x + a3x) + a4x)
         vy += h6 * (a1y + 2.0 * (a2y + a3y) + a4y)
         vz += h6 * (a1z + 2.0 * (a2z + a3z) + a4z)
-        if not x * x + yy * yy + z * z >= r_min2:  # below the floor, or NaN
+        if not above_floor(x, yy, z, fm, floor):  # below the floor, or NaN
             done = k + 1
             break
     y[0], y[1], y[2], y[3], y[4], y[5] = x, yy, z, vx, vy, vz
@@ -161,13 +180,13 @@ def _rk4(y, n_steps, h, fm, table, rho_scale, t0, t1, t2, rtn, r_min2):  # type:
 
 
 @njit(cache=True, error_model="numpy")
-def _dop853(y, n_steps, h, fm, table, rho_scale, t0, t1, t2, rtn, r_min2):  # type: ignore[no-untyped-def]
-    mu, cj, re, bc, w = fm
+def _dop853(y, n_steps, h, t, fm, table, rho_scale, t0, t1, t2, rtn, floor, eph):  # type: ignore[no-untyped-def]
     k = np.empty((_DOP_STAGES, 6))  # stage derivatives (velocity, acceleration)
     x, yy, z, vx, vy, vz = y[0], y[1], y[2], y[3], y[4], y[5]
     done = n_steps
     for n in range(n_steps):
-        ax, ay, az = acceleration(x, yy, z, vx, vy, vz, mu, cj, re, bc, w, table, rho_scale, t0, t1, t2, rtn)
+        tn = t + n * h
+        ax, ay, az = acceleration(x, yy, z, vx, vy, vz, tn, fm, table, rho_scale, t0, t1, t2, rtn, eph)
         k[0, 0], k[0, 1], k[0, 2], k[0, 3], k[0, 4], k[0, 5] = vx, vy, vz, ax, ay, az
         # Rows 1..11 of _DOP_AB build the stages; row 12 (the weights b) the 8th-order solution.
         for s in range(1, _DOP_STAGES + 1):
@@ -185,9 +204,10 @@ def _dop853(y, n_steps, h, fm, table, rho_scale, t0, t1, t2, rtn, r_min2):  # ty
             if s == _DOP_STAGES:
                 x, yy, z, vx, vy, vz = sx, sy, sz, su, sv, sw
             else:
-                ax, ay, az = acceleration(sx, sy, sz, su, sv, sw, mu, cj, re, bc, w, table, rho_scale, t0, t1, t2, rtn)
+                ts = tn + _DOP_C[s] * h
+                ax, ay, az = acceleration(sx, sy, sz, su, sv, sw, ts, fm, table, rho_scale, t0, t1, t2, rtn, eph)
                 k[s, 0], k[s, 1], k[s, 2], k[s, 3], k[s, 4], k[s, 5] = su, sv, sw, ax, ay, az
-        if not x * x + yy * yy + z * z >= r_min2:  # below the floor, or NaN
+        if not above_floor(x, yy, z, fm, floor):  # below the floor, or NaN
             done = n + 1
             break
     y[0], y[1], y[2], y[3], y[4], y[5] = x, yy, z, vx, vy, vz
@@ -200,23 +220,26 @@ def integrate(
     n_steps: int,
     h: float,
     method: int,
-    fm: tuple[float, float, float, float, float],
+    fm: tuple[float, ...],
     table: NDArray[np.float64],
     rho_scale: float,
     t0: float,
     t1: float,
     t2: float,
     thrust_rtn: bool,
-    r_min2: float = 0.0,
+    floor: float,
+    t: float,
+    eph: NDArray[np.float64],
 ) -> int:
-    """Advance state `y` (6,) [m, m/s] in place by up to `n_steps` steps of `h` [s]; returns the steps taken.
+    """Advance state `y` (6,) [m, m/s] in place by up to `n_steps` steps of `h` [s] from time `t` [s]; returns the steps taken.
 
-    `fm` = (mu, c_j2, R, B, omega) as `forces.unpack` gives it; thrust (t0, t1, t2) [m/s^2].
-    Stops after the first step that ends with |r|^2 < `r_min2` [m^2] (the floor) or a NaN position.
+    `fm` is the force-model tuple of `forces.unpack`; thrust (t0, t1, t2) [m/s^2]; `eph` the Sun and Moon
+    table of `forces.body_positions`. Stops after the first step that ends below the altitude `floor` [m]
+    (`forces.above_floor`) or at a NaN position; `floor` = -R disables the floor, not the NaN check.
     """
     if method == RK4:
-        return _rk4(y, n_steps, h, fm, table, rho_scale, t0, t1, t2, thrust_rtn, r_min2)
-    return _dop853(y, n_steps, h, fm, table, rho_scale, t0, t1, t2, thrust_rtn, r_min2)
+        return _rk4(y, n_steps, h, t, fm, table, rho_scale, t0, t1, t2, thrust_rtn, floor, eph)
+    return _dop853(y, n_steps, h, t, fm, table, rho_scale, t0, t1, t2, thrust_rtn, floor, eph)
 
 
 @njit(cache=True, error_model="numpy")
@@ -230,11 +253,17 @@ def integrate_one(
     rho_scale: float,
     thrust: NDArray[np.float64],
     thrust_rtn: bool,
-    r_min2: float = 0.0,
+    floor: float,
+    t: float,
+    eph: NDArray[np.float64],
+    eph_t0: float,
+    eph_dt: float,
 ) -> int:
-    """`integrate` with a packed parameter vector and a thrust array (3,)."""
-    fm = unpack(params)
-    return integrate(y, n_steps, h, method, fm, table, rho_scale, thrust[0], thrust[1], thrust[2], thrust_rtn, r_min2)
+    """`integrate` with a packed parameter vector (`forces.P_*`) and a thrust array (3,)."""
+    fm = unpack(params, eph_t0, eph_dt)
+    return integrate(
+        y, n_steps, h, method, fm, table, rho_scale, thrust[0], thrust[1], thrust[2], thrust_rtn, floor, t, eph
+    )
 
 
 @njit(cache=True, parallel=True)
@@ -248,28 +277,36 @@ def integrate_batch(
     rho_scale: NDArray[np.float64],
     thrust: NDArray[np.float64],
     thrust_rtn: bool,
-    r_min2: float,
+    floor: float,
     done: NDArray[np.int64],
     parallel: bool,
+    t: float,
+    eph: NDArray[np.float64],
+    eph_t0: float,
+    eph_dt: float,
 ) -> None:
-    """Advance `states` (N, 6) in place; `rho_scale` (N,), `thrust` (N, 3); steps taken into `done` (N,).
+    """Advance `states` (N, 6) in place from time `t` [s]; `rho_scale` (N,), `thrust` (N, 3); steps taken into `done`.
 
-    Each row is `integrate_one` (stopping at the floor `r_min2` [m^2]), so
+    Each row is `integrate_one` (stopping below the altitude `floor` [m]), so
     results depend neither on N, nor on `parallel` (rows over numba's
     threads; callers decide with `orbit_gym._threading.run_parallel` and hold
     its `PARALLEL_LOCK`), nor on the number of threads.
     """
     n = states.shape[0]
+    fm = unpack(params, eph_t0, eph_dt)
     if parallel:
         for i in prange(n):
-            done[i] = integrate_one(
-                states[i], n_steps, h, method, params, table, rho_scale[i], thrust[i], thrust_rtn, r_min2
-            )
+            done[i] = _row(states, i, n_steps, h, method, fm, table, rho_scale, thrust, thrust_rtn, floor, t, eph)
     else:
         for i in range(n):
-            done[i] = integrate_one(
-                states[i], n_steps, h, method, params, table, rho_scale[i], thrust[i], thrust_rtn, r_min2
-            )
+            done[i] = _row(states, i, n_steps, h, method, fm, table, rho_scale, thrust, thrust_rtn, floor, t, eph)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _row(states, i, n_steps, h, method, fm, table, rho_scale, thrust, rtn, floor, t, eph):  # type: ignore[no-untyped-def]
+    """Row i of `integrate_batch`."""
+    tr = thrust[i]
+    return integrate(states[i], n_steps, h, method, fm, table, rho_scale[i], tr[0], tr[1], tr[2], rtn, floor, t, eph)
 
 
 EVALUATIONS_PER_STEP: dict[str, int] = {"rk4": 4, "dop853": 12}

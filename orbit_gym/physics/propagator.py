@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 from typing import Any
@@ -14,8 +15,27 @@ from orbit_gym._threading import PARALLEL_LOCK, run_parallel
 
 from ._validation import finite_array, finite_scalar, nonnegative_scalar, positive_scalar
 from .atmosphere import Atmosphere, floored_table
-from .constants import J2_EARTH, MU_EARTH, OMEGA_EARTH, R_EARTH
-from .forces import N_PARAMS, P_BC, P_J2, P_MU, P_OMEGA, P_RE, accelerations, energy_sma_many
+from .constants import J2_EARTH, MU_EARTH, OMEGA_EARTH, R_EARTH, ZONALS_EGM96
+from .ephemeris import MU_MOON, MU_SUN, moon_kernel, sun_kernel
+from .forces import (
+    N_PARAMS,
+    NO_EPHEMERIS,
+    P_BC,
+    P_GEODETIC,
+    P_J2,
+    P_J3,
+    P_MU,
+    P_MU_MOON,
+    P_MU_SUN,
+    P_OMEGA,
+    P_RE,
+    P_SRP,
+    P_SUN,
+    P_ZONAL,
+    accelerations,
+    energy_sma_many,
+)
+from .geodesy import WGS84_A, geodetic
 from .integrators import EVALUATIONS_PER_STEP, METHODS, integrate_batch
 from .limits import (
     DRAG_FLOOR_ALTITUDE,
@@ -26,6 +46,7 @@ from .limits import (
     max_step,
     max_thrust_acceleration,
 )
+from .time import seconds_since_j2000
 
 DEFAULT_STEPS: dict[str, float] = {"rk4": 10.0, "dop853": 180.0}
 """Default integrator step [s] per method: each keeps a 400 km orbit (two-body + J2)
@@ -36,16 +57,31 @@ _EMPTY_TABLE[0, 1:] = 1.0
 _EMPTY_TABLE.flags.writeable = False
 
 
+EPHEMERIS_STEP = 3600.0
+"""Spacing [s] of the Sun and Moon positions the kernels interpolate (cubic): the Moon to ~0.1 m."""
+
+ZONAL_DEGREES = range(2, 7)
+"""Zonal degrees a ForceModel can take (J2..J6)."""
+
+
 @dataclass(frozen=True)
 class ForceModel:
     """Forces acting on the satellite, in SI units.
 
-    Two-body gravity of `mu` [m^3/s^2]; J2 [-] of a body of equatorial radius
-    `r_earth` [m] (`j2=0` turns it off); drag from `atmosphere` with ballistic
-    coefficient C_D A / m [m^2/kg] (`atmosphere=None` or 0 turns it off), the
-    atmosphere co-rotating at `omega_earth` [rad/s] about z when
-    `rotating_atmosphere`. Altitude is |r| - r_earth. Equations and sources:
-    `orbit_gym.physics.forces`.
+    Two-body gravity of `mu` [m^3/s^2]; zonal harmonics J2 (`j2`) to J6 of a
+    body of equatorial radius `r_earth` [m] up to `zonal_degree` (2..6; J3..J6
+    are EGM96's, `constants.ZONALS_EGM96`; `j2=0` turns J2 off); drag from
+    `atmosphere` with ballistic coefficient C_D A / m [m^2/kg]
+    (`atmosphere=None` or 0 turns it off), the atmosphere co-rotating at
+    `omega_earth` [rad/s] about z when `rotating_atmosphere`, its density
+    taken at the geodetic height over WGS-84 (`geodetic_height`: by default
+    for the Earth, r_earth = 6378137 m; False: at |r| - r_earth; altitudes
+    and the re-entry floor of `propagate` follow the same rule); the Sun's and the Moon's gravity (`sun`, `moon`); solar
+    radiation pressure on a Sun-facing plate of area-to-mass ratio
+    `srp_area_to_mass` [m^2/kg] with reflectivity coefficient `c_r` [-],
+    in the Earth's conical shadow. The Sun, the Moon and radiation pressure
+    need the `epoch` of t = 0 (datetime, ISO string or seconds since J2000
+    UTC). Equations and sources: `orbit_gym.physics.forces`.
     """
 
     mu: float = MU_EARTH
@@ -55,8 +91,17 @@ class ForceModel:
     ballistic_coefficient: float = 0.0
     rotating_atmosphere: bool = True
     omega_earth: float = OMEGA_EARTH
+    epoch: Any = None
+    zonal_degree: int = 2
+    sun: bool = False
+    moon: bool = False
+    srp_area_to_mass: float = 0.0
+    c_r: float = 1.3
+    geodetic_height: bool | None = None
     params: NDArray[np.float64] = field(init=False, repr=False, compare=False)
     """packed kernel parameters (indices `forces.P_*`)"""
+    epoch_s: float | None = field(init=False, repr=False, compare=False)
+    """the epoch in seconds since J2000 UTC, or None"""
 
     def __post_init__(self) -> None:
         mu = positive_scalar("mu", self.mu, "m^3/s^2")
@@ -67,14 +112,40 @@ class ForceModel:
         if self.atmosphere is not None and not isinstance(self.atmosphere, Atmosphere):
             kinds = "None or an Atmosphere (Exponential, PiecewiseExponential)"
             raise ValueError(f"atmosphere: must be {kinds}, got {self.atmosphere!r}")
+        if isinstance(self.zonal_degree, bool) or self.zonal_degree not in ZONAL_DEGREES:
+            raise ValueError(f"zonal_degree: must be an integer in [2, 6] (got {self.zonal_degree!r})")
+        area = nonnegative_scalar("srp_area_to_mass", self.srp_area_to_mass, "m^2/kg")
+        c_r = finite_scalar("c_r", self.c_r)
+        if not 0.0 <= c_r <= 2.0:
+            raise ValueError(f"c_r: must be in [0, 2] (1 absorbs, 2 reflects all light; got {self.c_r!r})")
+        for name in ("sun", "moon", "rotating_atmosphere"):
+            if not isinstance(getattr(self, name), bool | np.bool_):
+                raise ValueError(f"{name}: must be True or False (got {getattr(self, name)!r})")
+        geodetic_height = r_earth == WGS84_A if self.geodetic_height is None else self.geodetic_height
+        if not isinstance(geodetic_height, bool | np.bool_):
+            raise ValueError(f"geodetic_height: must be True, False or None (got {self.geodetic_height!r})")
+        if geodetic_height and r_earth != WGS84_A:
+            raise ValueError(
+                f"geodetic_height: heights over WGS-84 need the Earth's r_earth = {WGS84_A} m (got {r_earth!r})"
+            )
+        epoch = None if self.epoch is None else seconds_since_j2000(self.epoch, "epoch")
+        if epoch is None and (self.sun or self.moon or area > 0.0):
+            raise ValueError("epoch: the Sun, the Moon and radiation pressure need an epoch (a datetime or ISO date)")
         params = np.zeros(N_PARAMS)
         params[P_MU] = mu
         params[P_RE] = r_earth
         params[P_J2] = j2
         params[P_BC] = bc if self.atmosphere is not None else 0.0
         params[P_OMEGA] = omega if self.rotating_atmosphere else 0.0
+        params[P_GEODETIC] = 1.0 if geodetic_height else 0.0
+        params[P_ZONAL] = float(self.zonal_degree)
+        params[P_J3 : P_J3 + 4] = ZONALS_EGM96[1:]
+        params[P_MU_SUN] = MU_SUN if self.sun else 0.0
+        params[P_MU_MOON] = MU_MOON if self.moon else 0.0
+        params[P_SRP] = P_SUN * c_r * area
         params.flags.writeable = False
         object.__setattr__(self, "params", params)
+        object.__setattr__(self, "epoch_s", epoch)
 
     @property
     def table(self) -> NDArray[np.float64]:
@@ -86,24 +157,60 @@ class ForceModel:
         """The atmosphere's density scale factor [-] (1 when drag is off)."""
         return 1.0 if self.atmosphere is None else float(self.atmosphere.scale)
 
-    def acceleration(self, state: Any, thrust: Any = None, *, thrust_frame: str = "eci") -> NDArray[np.float64]:
-        """Total acceleration [m/s^2], shape (..., 3), at states (..., 6) [m, m/s]."""
+    @property
+    def needs_ephemeris(self) -> bool:
+        """Whether the forces need the Sun's or the Moon's position."""
+        p = self.params
+        return bool(p[P_MU_SUN] != 0.0 or p[P_MU_MOON] != 0.0 or p[P_SRP] != 0.0)
+
+    def ephemeris(self, start: float, end: float) -> tuple[NDArray[np.float64], float, float]:
+        """(table, t0, dt): Sun and Moon positions [m] every `EPHEMERIS_STEP` s covering t in [start, end] [s].
+
+        Times t are seconds after the epoch; the table has margins for the
+        cubic interpolation of `forces.body_positions`.
+        """
+        if not self.needs_ephemeris or self.epoch_s is None:
+            return NO_EPHEMERIS, 0.0, 1.0
+        t0 = math.floor(start / EPHEMERIS_STEP) * EPHEMERIS_STEP - EPHEMERIS_STEP
+        n = max(4, math.ceil((end - t0) / EPHEMERIS_STEP) + 3)
+        return _ephemeris_table(self.epoch_s + t0, EPHEMERIS_STEP, n), t0, EPHEMERIS_STEP
+
+    def acceleration(
+        self, state: Any, thrust: Any = None, *, thrust_frame: str = "eci", t: Any = 0.0
+    ) -> NDArray[np.float64]:
+        """Total acceleration [m/s^2], shape (..., 3), at states (..., 6) [m, m/s], `t` [s] after the epoch."""
         states, shape = _check_state(state)
         thrust_arr = _check_thrust(thrust, shape, thrust_frame)
         scale = np.full(states.shape[0], self.density_scale)
-        acc = accelerations(states, self.params, self.table, scale, thrust_arr, thrust_frame == "rtn")
+        times = np.ascontiguousarray(np.broadcast_to(finite_array("t", t), shape).reshape(-1))
+        eph, e0, edt = self.ephemeris(float(times.min(initial=0.0)), float(times.max(initial=0.0)))
+        acc = accelerations(
+            states, times, self.params, self.table, scale, thrust_arr, thrust_frame == "rtn", eph, e0, edt
+        )
         return acc.reshape((*shape, 3))
 
     def energy_sma(self, state: Any) -> Any:
-        """Energy-based semi-major axis a_E = -mu / (2 E) [m], E including the J2 potential.
+        """Energy-based semi-major axis a_E = -mu / (2 E) [m], E including the zonal potential (J2..degree).
 
-        Constant under two-body + J2 (unlike the osculating a, which swings by
-        ~12 km twice an orbit at 400 km); moves only under drag and thrust
-        (the energy integral of a static potential). States (..., 6) [m, m/s].
+        Constant under gravity from zonal harmonics (unlike the osculating a,
+        which swings by ~12 km twice an orbit at 400 km under J2); moves only
+        under drag, thrust and the time-dependent forces (the energy integral
+        of a static potential). States (..., 6) [m, m/s].
         """
         states, shape = _check_state(state)
-        a = energy_sma_many(states, self.params[P_MU], self.params[P_RE], self.params[P_J2]).reshape(shape)
+        a = energy_sma_many(states, self.params).reshape(shape)
         return a[()] if a.ndim == 0 else a
+
+
+@njit(cache=True)
+def _ephemeris_table(t_first: float, dt: float, n: int) -> NDArray[np.float64]:
+    """Sun and Moon positions (n, 6) [m], J2000 ECI, at t_first + k dt [s since J2000]."""
+    out = np.empty((n, 6))
+    for k in range(n):
+        t = t_first + k * dt
+        out[k, 0], out[k, 1], out[k, 2] = sun_kernel(t)
+        out[k, 3], out[k, 4], out[k, 5] = moon_kernel(t)
+    return out
 
 
 @njit(cache=True)
@@ -198,6 +305,7 @@ def propagate(
     thrust_frame: str = "eci",
     density_scale: Any = None,
     min_altitude: float | None = None,
+    epoch: Any = None,
 ) -> NDArray[np.float64]:
     """Final state (..., 6) [m, m/s] after `duration` [s] of motion under `force_model`.
 
@@ -217,15 +325,22 @@ def propagate(
     floor, and with drag the step must resolve the drag there
     (h rho B v <= 1).
 
-    Re-entry: a state whose |r| - r_earth falls below `min_altitude` [m]
+    Re-entry: a state whose altitude (geodetic over WGS-84 for the Earth, as
+    the force model's density height) falls below `min_altitude` [m]
     (default: 100 km, the Karman line, with drag; 0, the surface, without)
     raises `ReentryError`, which holds how far every state got. Below
     ~100 km a fixed step cannot follow the dense air, so the propagation must
     stop there rather than return a diverged state.
+
+    Time: the states are at the force model's epoch, or at `epoch` when given
+    (datetime, ISO string or seconds since J2000 UTC), which the Sun, the Moon
+    and radiation pressure follow.
     """
     fm = ForceModel() if force_model is None else force_model
     if not isinstance(fm, ForceModel):
         raise ValueError(f"force_model: must be a ForceModel, got {type(fm).__name__}")
+    if epoch is not None:
+        fm = dataclasses.replace(fm, epoch=epoch)
     if method not in METHODS:
         raise ValueError(f"method: must be one of {', '.join(repr(m) for m in METHODS)} (got {method!r})")
     h_max = DEFAULT_STEPS[method] if step is None else positive_scalar("step", step, "s")
@@ -252,14 +367,13 @@ def propagate(
         )
     n_steps = max(1, math.ceil(ratio - 1e-9))
     h = dur / n_steps
-    r_floor = _floor_radius(fm, min_altitude)
-    _check_limits(states, fm, method, h, r_floor, float(scale.max()))
-
-    _check_thrust_limit(thrust_arr, r_floor, states, fm)
+    floor = _floor_altitude(fm, min_altitude)
+    _check_limits(states, fm, method, h, floor, float(scale.max()))
+    _check_thrust_limit(thrust_arr, fm.r_earth + floor, states, fm)
     # Below the floor (where the propagation stops) the air is held at its floor density, so that the
     # step crossing the floor stays finite (orbit_gym.physics.limits).
-    table = floored_table(fm.table, r_floor - fm.r_earth) if fm.params[P_BC] > 0.0 else fm.table
-    r_min2 = r_floor * r_floor
+    table = floored_table(fm.table, floor) if fm.params[P_BC] > 0.0 else fm.table
+    eph, eph_t0, eph_dt = fm.ephemeris(0.0, dur)
     done = np.zeros(states.shape[0], dtype=np.int64)
     taken = 0
     evals = EVALUATIONS_PER_STEP[method]
@@ -270,39 +384,62 @@ def propagate(
         parallel = run_parallel(states.shape[0], chunk * evals)
         with PARALLEL_LOCK:
             integrate_batch(
-                out, chunk, h, METHODS[method], fm.params, table, scale, thrust_arr, rtn, r_min2, done, parallel
+                out,
+                chunk,
+                h,
+                METHODS[method],
+                fm.params,
+                table,
+                scale,
+                thrust_arr,
+                rtn,
+                floor,
+                done,
+                parallel,
+                taken * h,
+                eph,
+                eph_t0,
+                eph_dt,
             )
         if np.any(done < chunk):
             times = (taken + done).astype(np.float64) * h
-            _raise_stopped(out, shape, times, done < chunk, r_floor, fm.r_earth)
+            _raise_stopped(out, shape, times, done < chunk, floor)
         taken += chunk
     if _state_problem(out) != 0:
         raise FloatingPointError("propagate: the integration gave a non-finite state (r reached 0, or it diverged)")
     return out.reshape((*shape, 6))
 
 
-def _floor_radius(fm: ForceModel, min_altitude: float | None) -> float:
-    """The floor radius [m]: r_earth + min_altitude (default: 100 km with drag, else the surface)."""
+def _floor_altitude(fm: ForceModel, min_altitude: float | None) -> float:
+    """The floor [m]: min_altitude, by default 100 km with drag, else the surface."""
     if min_altitude is None:
-        return fm.r_earth + (DRAG_FLOOR_ALTITUDE if fm.params[P_BC] > 0.0 else 0.0)
+        return DRAG_FLOOR_ALTITUDE if fm.params[P_BC] > 0.0 else 0.0
     alt = finite_scalar("min_altitude", min_altitude, "m")
     if alt < -fm.r_earth:
         raise ValueError(f"min_altitude: must be >= -r_earth = {-fm.r_earth:g} m (a floor radius >= 0; got {alt!r})")
-    return fm.r_earth + alt
+    return alt
+
+
+def heights(states: NDArray[np.float64], fm: ForceModel) -> NDArray[np.float64]:
+    """Altitudes [m] of states (N, 6) as the force model measures them (geodetic over WGS-84, or |r| - r_earth)."""
+    if fm.params[P_GEODETIC] != 0.0:
+        return np.asarray(geodetic(states[:, :3])[2]).reshape(-1)
+    return np.sqrt(np.sum(states[:, :3] ** 2, axis=1)) - fm.r_earth
 
 
 def _check_limits(
-    states: NDArray[np.float64], fm: ForceModel, method: str, h: float, r_floor: float, scale: float
+    states: NDArray[np.float64], fm: ForceModel, method: str, h: float, floor: float, scale: float
 ) -> None:
     """The limits of `orbit_gym.physics.limits` for states (N, 6) integrated with steps of h [s]."""
     mu, re = fm.params[P_MU], fm.params[P_RE]
-    radius, periapsis = _lowest_radii(states, mu)
-    low = int(np.argmin(radius))
-    if radius[low] < r_floor:
+    alt = heights(states, fm)
+    low = int(np.argmin(alt))
+    if alt[low] < floor:
         raise ValueError(
-            f"state: state {low} is at altitude {radius[low] - re:.6g} m, below the floor of "
-            f"{r_floor - re:.6g} m (min_altitude)"
+            f"state: state {low} is at altitude {alt[low]:.6g} m, below the floor of {floor:.6g} m (min_altitude)"
         )
+    r_floor = re + floor
+    _, periapsis = _lowest_radii(states, mu)
     lowest = np.maximum(periapsis, r_floor)
     k = int(np.argmin(lowest))
     limit = max_step(method, float(lowest[k]), mu)
@@ -313,11 +450,10 @@ def _check_limits(
             "a longer fixed step no longer follows the orbit"
         )
     if fm.params[P_BC] > 0.0:
-        alt = r_floor - re
-        rate = drag_step_rate(h, alt, fm.table, scale, fm.params[P_BC], re, mu)
+        rate = drag_step_rate(h, floor, fm.table, scale, fm.params[P_BC], re, mu)
         if rate > MAX_DRAG_STEP_RATE:
             raise ValueError(
-                f"min_altitude: at {alt:.6g} m the drag slows the satellite with an e-folding time of "
+                f"min_altitude: at {floor:.6g} m the drag slows the satellite with an e-folding time of "
                 f"{2.0 * h / rate:.3g} s, shorter than twice the step ({h:.6g} s): a fixed step cannot follow "
                 "it there; raise min_altitude or shorten the step"
             )
@@ -329,7 +465,7 @@ def _check_thrust_limit(
     """Thrust no stronger than gravity at the floor (or the lowest start radius): ValueError otherwise."""
     if not np.any(thrust):
         return
-    radius = max(r_floor, float(np.sqrt(np.min(np.sum(states[:, :3] ** 2, axis=1)))) if r_floor <= 0 else r_floor)
+    radius = r_floor if r_floor > 0.0 else float(np.sqrt(np.min(np.sum(states[:, :3] ** 2, axis=1))))
     limit = max_thrust_acceleration(radius, fm.params[P_MU])
     largest = float(np.sqrt(np.max(np.sum(thrust * thrust, axis=1))))
     if largest > limit:
@@ -344,14 +480,13 @@ def _raise_stopped(
     shape: tuple[int, ...],
     times: NDArray[np.float64],
     stopped: NDArray[np.bool_],
-    r_floor: float,
-    r_earth: float,
+    floor: float,
 ) -> None:
     first = int(np.flatnonzero(stopped)[0])
     if not np.all(np.isfinite(out[first])):
         raise FloatingPointError("propagate: the integration gave a non-finite state (r reached 0, or it diverged)")
     raise ReentryError(
-        f"propagate: state {first} fell below the floor ({r_floor - r_earth:.6g} m altitude) after "
+        f"propagate: state {first} fell below the floor ({floor:.6g} m altitude) after "
         f"{times[first]:.6g} s; {int(stopped.sum())} of {stopped.size} states re-entered",
         stopped.reshape(shape),
         times.reshape(shape),

@@ -20,11 +20,10 @@ import numpy as np
 from hypothesis import strategies as st
 
 from orbit_gym.envs import RESET_OPTIONS, OrbitKeepVectorEnv, parameter_names
-from orbit_gym.envs.config import ATMOSPHERES, RANGES, SCALE_RANGE
+from orbit_gym.envs.config import ATMOSPHERES, FLAGS, RANGES, SCALE_RANGE
 
 INVALID: tuple[Any, ...] = (math.nan, -math.inf, -1.0, 1e300, 5e-324, "500", True, None, (1.0,))
 NAMES = (*parameter_names(), "options", "unknown parameter", "action")
-FLAGS = ("j2", "drag", "rotating_atmosphere", "randomize_phase")
 
 
 def inside(name: str) -> st.SearchStrategy[float]:

@@ -15,9 +15,9 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from orbit_gym.envs import parameter_names
-from orbit_gym.envs.config import RANGES
+from orbit_gym.envs.config import FLAGS, RANGES
 
-from .fuzzing import FLAGS, env_kwargs, fuzz, reset_options
+from .fuzzing import env_kwargs, fuzz, reset_options
 
 TALLY: Counter[str] = Counter()
 

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from orbit_gym.physics import G0, MU_EARTH, R_EARTH, PiecewiseExponential
+from orbit_gym.physics import G0, MU_EARTH, R_EARTH, PiecewiseExponential, geodetic
 
 from .helpers import NOMINAL, ZERO, make
 
@@ -29,7 +29,13 @@ def _decay_rate(env) -> tuple[float, float]:  # type: ignore[no-untyped-def]
     sma = np.array([i["sma_error_m"] for i in infos]) + R_EARTH + 350e3
     t = np.array([i["sim_time_s"] for i in infos])
     bc = 2.2 * 1.0 / 100.0
-    analytic = -PiecewiseExponential().density(sma.mean() - R_EARTH) * bc * math.sqrt(MU_EARTH * sma.mean())
+    a = sma.mean()
+    # The density averaged over the circular orbit at the geodetic height the env uses.
+    u = np.linspace(0.0, 2.0 * np.pi, 720, endpoint=False)
+    i = math.radians(51.6)
+    ring = a * np.stack([np.cos(u), np.sin(u) * math.cos(i), np.sin(u) * math.sin(i)], axis=1)
+    rho = float(np.mean(PiecewiseExponential().density(geodetic(ring)[2])))
+    analytic = -rho * bc * math.sqrt(MU_EARTH * a)
     return float(np.polyfit(t, sma, 1)[0]), float(analytic)
 
 
@@ -52,10 +58,14 @@ def test_uncontrolled_decay_matches_the_analytic_rate_and_leaves_the_band() -> N
 
 
 def _drag_holding_fraction(env) -> float:  # type: ignore[no-untyped-def]
-    """Along-track thrust fraction equal to the drag, from one coasting step."""
+    """Along-track thrust fraction equal to the drag, from an orbit's worth of coasting steps.
+
+    (The geodetic height, hence the density, changes by ~13 km around a 51.6 deg orbit.)
+    """
     env.reset(seed=0, options=NOMINAL)
-    _, _, _, _, info = env.step(ZERO)
-    drag_accel = info["drag_delta_v_mps"] / 600.0
+    for _ in range(9):  # 5400 s, ~one period at 350 km
+        _, _, _, _, info = env.step(ZERO)
+    drag_accel = info["drag_delta_v_mps"] / info["sim_time_s"]
     return drag_accel * 100.0 / 0.01  # m F_max^-1
 
 
@@ -78,14 +88,12 @@ def test_drag_delta_v_is_the_integral_of_the_drag_deceleration() -> None:
     bc, atm = 0.022, PiecewiseExponential()
     expected, sim = 0.0, env.unwrapped._sim
     for _ in range(144):  # one day
-        r0, v0 = np.linalg.norm(sim[:3]), np.linalg.norm(sim[3:6])
-        g0 = 0.5 * atm.density(r0 - R_EARTH) * bc * v0**2
+        g0 = 0.5 * atm.density(geodetic(sim[:3])[2]) * bc * np.linalg.norm(sim[3:6]) ** 2
         _, _, _, _, info = env.step(ZERO)
-        r1, v1 = np.linalg.norm(sim[:3]), np.linalg.norm(sim[3:6])
-        g1 = 0.5 * atm.density(r1 - R_EARTH) * bc * v1**2
+        g1 = 0.5 * atm.density(geodetic(sim[:3])[2]) * bc * np.linalg.norm(sim[3:6]) ** 2
         expected += 0.5 * 600.0 * (g0 + g1)
     assert info["drag_delta_v_mps"] == pytest.approx(expected, rel=0.02)
-    assert 0.3 < info["drag_delta_v_mps"] < 0.8  # ~0.55 m/s a day at 350 km
+    assert 0.3 < info["drag_delta_v_mps"] < 0.8  # ~0.48 m/s a day at 350 km
 
 
 def test_rotating_air_takes_less_delta_v_than_still_air() -> None:

@@ -17,12 +17,14 @@ from orbit_gym.physics import (
     PiecewiseExponential,
     eccentricity_vector,
     escape_speed,
+    geodetic,
     kepler_propagate,
     period,
     propagate,
     rv_to_coe,
     specific_energy,
 )
+from orbit_gym.physics.forces import NO_EPHEMERIS
 from orbit_gym.physics.integrators import ORDER, integrate_batch, integrate_one
 
 from .helpers import leo_state, state_from_elements
@@ -132,23 +134,31 @@ def test_lecture_escape_at_11_2_km_s_is_bound_and_conserves_energy() -> None:
 # --- drag ---------------------------------------------------------------------------------
 
 
-def test_drag_decay_matches_the_circular_orbit_rate() -> None:
+@pytest.mark.parametrize("geodetic_height", [True, False], ids=["geodetic", "spherical"])
+def test_drag_decay_matches_the_circular_orbit_rate(geodetic_height: bool) -> None:
     # da/dt = -rho B sqrt(mu a) (Gauss's da/dt = 2 a^2 v T / mu, T = -rho B v^2 / 2) for a circular orbit
-    # in a non-rotating atmosphere.
+    # in a non-rotating atmosphere, rho averaged over the orbit at the height the model uses.
     atm, bc = PiecewiseExponential(), 0.022
-    fm = ForceModel(j2=0.0, atmosphere=atm, ballistic_coefficient=bc, rotating_atmosphere=False)
+    fm = ForceModel(
+        j2=0.0, atmosphere=atm, ballistic_coefficient=bc, rotating_atmosphere=False, geodetic_height=geodetic_height
+    )
     state = leo_state(420e3, 51.6)
     a0 = rv_to_coe(state[:3], state[3:]).a
     a1 = rv_to_coe(*np.split(propagate(state, DAY, fm), 2)).a
-    # Integrate the analytic rate over the day (RK4 on the scalar ODE, 1 min steps).
-    a, h = a0, 60.0
-    rate = lambda a: -atm.density(a - R_EARTH) * bc * math.sqrt(MU_EARTH * a)  # noqa: E731
-    for _ in range(int(DAY / h)):
+    ring = np.array([leo_state(420e3, 51.6, nu=nu)[:3] for nu in np.linspace(0, 2 * np.pi, 720, endpoint=False)])
+    ring /= np.linalg.norm(ring, axis=1, keepdims=True)
+
+    def rate(a: float) -> float:
+        h = geodetic(a * ring)[2] if geodetic_height else np.full(len(ring), a - R_EARTH)
+        return -float(np.mean(atm.density(h))) * bc * math.sqrt(MU_EARTH * a)
+
+    a, step = a0, 600.0  # RK4 on the scalar ODE
+    for _ in range(int(DAY / step)):
         k1 = rate(a)
-        k2 = rate(a + h / 2 * k1)
-        k3 = rate(a + h / 2 * k2)
-        a += h / 6 * (k1 + 2 * k2 + 2 * k3 + rate(a + h * k3))
-    assert a0 - a1 > 100.0  # about 300 m a day at 420 km
+        k2 = rate(a + step / 2 * k1)
+        k3 = rate(a + step / 2 * k2)
+        a += step / 6 * (k1 + 2 * k2 + 2 * k3 + rate(a + step * k3))
+    assert a0 - a1 > 100.0  # 235 m a day at 420 km (262 m with the density at |r| - R)
     assert (a0 - a1) == pytest.approx(a0 - a, rel=0.02)
 
 
@@ -160,7 +170,7 @@ def test_drag_acceleration_uses_the_co_rotating_air() -> None:
         drag = fm.acceleration(state) - ForceModel().acceleration(state)
         r, v = state[:3], state[3:]
         v_rel = v - np.cross([0.0, 0.0, 7.292115e-5 if rotating else 0.0], r)
-        rho = atm.density(np.linalg.norm(r) - R_EARTH)
+        rho = atm.density(geodetic(r)[2])
         np.testing.assert_allclose(drag, -0.5 * rho * bc * np.linalg.norm(v_rel) * v_rel, rtol=1e-6)
 
 
@@ -257,14 +267,16 @@ def test_parallel_batch_does_not_depend_on_thread_count() -> None:
     scale = np.ones(len(states))
     one_by_one = states.copy()
     for i in range(len(states)):
-        assert integrate_one(one_by_one[i], 60, 10.0, 0, fm.params, fm.table, 1.0, thrust[i], True) == 60
+        args = (fm.params, fm.table, 1.0, thrust[i], True, 0.0, 0.0, NO_EPHEMERIS, 0.0, 1.0)
+        assert integrate_one(one_by_one[i], 60, 10.0, 0, *args) == 60
     previous = numba.get_num_threads()
     try:
         for parallel, threads in [(False, previous), *((True, t) for t in sorted({1, numba.config.NUMBA_NUM_THREADS}))]:
             numba.set_num_threads(threads)
             out = states.copy()
             done = np.zeros(len(states), dtype=np.int64)
-            integrate_batch(out, 60, 10.0, 0, fm.params, fm.table, scale, thrust, True, 0.0, done, parallel)
+            args = (fm.params, fm.table, scale, thrust, True, 0.0, done, parallel, 0.0, NO_EPHEMERIS, 0.0, 1.0)
+            integrate_batch(out, 60, 10.0, 0, *args)
             assert np.array_equal(out, one_by_one) and np.all(done == 60), (parallel, threads)
     finally:
         numba.set_num_threads(previous)
