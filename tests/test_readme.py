@@ -46,12 +46,24 @@ def test_vector_quick_start_runs() -> None:
 
 def test_physics_reentry_block_runs() -> None:
     section = README.split("## Physics\n", 1)[1].split("\n## ", 1)[0]
-    (block,) = re.findall(r"```python\n(.*?)```", section, re.S)
+    block = re.findall(r"```python\n(.*?)```", section, re.S)[0]
     out = io.StringIO()
     with contextlib.redirect_stdout(out):
         exec(compile(block, "README.md", "exec"), {})
     hours = re.fullmatch(r"re-entered after (\d+\.\d) h\n", out.getvalue())
     assert hours is not None and f"# {hours.group(1)} h" in block  # the comment says what it prints
+
+
+def test_space_environment_block_runs() -> None:
+    section = README.split("### The space environment\n", 1)[1].split("\n## ", 1)[0]
+    (block,) = re.findall(r"```python\n(.*?)```", section, re.S)
+    out = io.StringIO()
+    namespace: dict[str, object] = {}
+    with contextlib.redirect_stdout(out):
+        exec(compile(block, "README.md", "exec"), namespace)
+    assert out.getvalue().startswith("{'f107': 223.4, 'f107a': 176.2, 'ap': 105.0, 'ap_3h'")
+    assert 330e3 < float(namespace["h"]) < 370e3  # type: ignore[arg-type]
+    assert 0.0 <= float(namespace["sunlit"]) <= 1.0  # type: ignore[arg-type]
 
 
 def test_files_the_readme_shows_are_in_the_repository() -> None:

@@ -191,7 +191,8 @@ def _fill_info(sim, cfg, a, e, step_dv, info) -> None:  # type: ignore[no-untype
     x, y, z = sim[0], sim[1], sim[2]
     err = a - cfg[C_A_TARGET]
     info[I_SMA] = err
-    info[I_ALT] = density_height(x, y, z, math.sqrt(x * x + y * y + z * z), cfg[C_RE], cfg[C_GEODETIC])
+    r = math.sqrt(x * x + y * y + z * z)
+    info[I_ALT] = density_height(x, y, z, r, 1.0 / r, cfg[C_RE], cfg[C_GEODETIC])
     info[I_IN_BAND] = 1.0 if abs(err) <= cfg[C_BAND] else 0.0
     info[I_DV] = sim[S_DV]
     info[I_DRAG_DV] = sim[S_DRAG_DV]

@@ -14,8 +14,9 @@ into the tuple `fm` (indices `F_*`) the integrators pass to `acceleration`:
   Eq. 12.30): f = 3/2 J2 mu R^2 / r^5, a = f (x (5u^2 - 1), y (5u^2 - 1),
   z (5u^2 - 3)); J3..J6 by the Legendre recurrences;
 - drag (lecture Sec. 8; Vallado Eq. 8-29): -1/2 rho(h) B |v_rel| v_rel with
-  B = C_D A / m [m^2/kg], v_rel = v - omega_E x r, rho at the geodetic height
-  over WGS-84 (`geodesy.geodetic_kernel`) or at |r| - R;
+  B = C_D A / m [m^2/kg], v_rel = v - omega_E x r, rho at the height over
+  WGS-84 (`geodesy.ellipsoid_height`, within 2.1 m of the geodetic height
+  below 400 km) or at |r| - R;
 - third bodies, with the indirect term (Montenbruck & Gill Eq. 3.37):
   mu_b [(s - r)/|s - r|^3 - s/|s|^3], s the body's geocentric position,
   interpolated (cubic Lagrange) in a table of positions sampled in time
@@ -38,7 +39,7 @@ from numba import njit
 from numpy.typing import NDArray
 
 from .atmosphere import density_kernel
-from .geodesy import WGS84_A, geodetic_kernel
+from .geodesy import WGS84_A, ellipsoid_height, ellipsoid_radius
 from .shadow import shadow_kernel
 
 # --- packed parameter vector (ForceModel.params) -------------------------------------------
@@ -106,24 +107,26 @@ def unpack(params: NDArray[np.float64], eph_t0: float = 0.0, eph_dt: float = 1.0
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def density_height(x: float, y: float, z: float, r: float, re: float, geodetic: float) -> float:
-    """Height [m] at which the density is taken: geodetic over WGS-84 when `geodetic`, else |r| - re."""
+def density_height(x: float, y: float, z: float, r: float, inv_r: float, re: float, geodetic: float) -> float:
+    """Height [m] at which the density is taken: over WGS-84 when `geodetic` (`geodesy.ellipsoid_height`,
+    within 2.1 m of the geodetic height below 400 km), else |r| - re. `r` = |(x, y, z)| [m], `inv_r` = 1/r."""
     if geodetic != 0.0:
-        return geodetic_kernel(x, y, z)[2]
+        zr = z * inv_r
+        return r - ellipsoid_radius(1.0 - zr * zr)
     return r - re
 
 
 @njit(cache=True, error_model="numpy", inline="always")
 def above_floor(x: float, y: float, z: float, fm: tuple[float, ...], floor: float) -> bool:
-    """Whether (x, y, z) [m] is at or above the altitude `floor` [m] (geodetic or spherical as the density);
-    False for a NaN position. The geodetic height is computed only within `floor` of the equatorial radius
-    (it is never below |r| - a)."""
+    """Whether (x, y, z) [m] is at or above the altitude `floor` [m] (`density_height`'s); False for a NaN
+    position. Over WGS-84 the height is computed only within `floor` of the equatorial radius (it is never
+    below |r| - a)."""
     r2 = x * x + y * y + z * z
     if fm[F_GEO] != 0.0:
         top = WGS84_A + floor
         if r2 >= top * top:
             return True
-        return geodetic_kernel(x, y, z)[2] >= floor
+        return ellipsoid_height(x, y, z) >= floor
     rf = fm[F_RE] + floor
     return r2 >= rf * rf
 
@@ -137,6 +140,7 @@ def drag_terms(
     vy: float,
     vz: float,
     r: float,
+    inv_r: float,
     fm: tuple[float, ...],
     table: NDArray[np.float64],
     rho_scale: float,
@@ -149,7 +153,7 @@ def drag_terms(
     ux = vx + w * y
     uy = vy - w * x
     uz = vz
-    h = density_height(x, y, z, r, fm[F_RE], fm[F_GEO])
+    h = density_height(x, y, z, r, inv_r, fm[F_RE], fm[F_GEO])
     c = -0.5 * rho_scale * density_kernel(h, table) * fm[F_BC] * math.sqrt(ux * ux + uy * uy + uz * uz)
     return c, ux, uy, uz
 
@@ -165,7 +169,7 @@ def drag_along_velocity(
     """
     x, yy, z, vx, vy, vz = y[0], y[1], y[2], y[3], y[4], y[5]
     r = math.sqrt(x * x + yy * yy + z * z)
-    c, ux, uy, uz = drag_terms(x, yy, z, vx, vy, vz, r, fm, table, rho_scale)
+    c, ux, uy, uz = drag_terms(x, yy, z, vx, vy, vz, r, 1.0 / r, fm, table, rho_scale)
     return -c * (ux * vx + uy * vy + uz * vz) / math.sqrt(vx * vx + vy * vy + vz * vz)
 
 
@@ -280,7 +284,7 @@ def acceleration(
         az += bz
 
     if fm[F_BC] > 0.0:
-        c, ux, uy, uz = drag_terms(x, y, z, vx, vy, vz, r, fm, table, rho_scale)
+        c, ux, uy, uz = drag_terms(x, y, z, vx, vy, vz, r, inv_r, fm, table, rho_scale)
         ax += c * ux
         ay += c * uy
         az += c * uz

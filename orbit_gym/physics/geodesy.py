@@ -10,7 +10,10 @@
   latitude; off by < 1 mm in height from the exact solution between the
   surface and 2,000 km (tested against an iteration to convergence).
   `geodetic_kernel` gives (sin of geodetic latitude, height) without any
-  trigonometric function, for the density models.
+  trigonometric function.
+- `ellipsoid_height`: the height above the ellipsoid along the radius, the
+  density models' height (within 2.1 m of the geodetic height below 400 km,
+  at a quarter of the cost).
 """
 
 from __future__ import annotations
@@ -59,6 +62,35 @@ def geodetic_kernel(x: float, y: float, z: float) -> tuple[float, float, float, 
     s, c = num * k, den * k
     h = p * c + z * s - a * math.sqrt(1.0 - e2 * s * s)
     return s, c, h, p
+
+
+_K1 = WGS84_E2 / 2.0
+_K2 = 3.0 * WGS84_E2**2 / 8.0
+_K3 = 5.0 * WGS84_E2**3 / 16.0
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def ellipsoid_radius(cos2_lat: float) -> float:
+    """Radius [m] of the WGS-84 ellipsoid at a geocentric latitude of squared cosine `cos2_lat`.
+
+    b / sqrt(1 - e^2 cos^2) as its series to e^6 (the e^8 term is < 4 mm): no
+    square root, no division, so the force kernels can afford it.
+    """
+    return WGS84_B * (1.0 + cos2_lat * (_K1 + cos2_lat * (_K2 + cos2_lat * _K3)))
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def ellipsoid_height(x: float, y: float, z: float) -> float:
+    """Height [m] above the WGS-84 ellipsoid along the geocentric radius, |r| - `ellipsoid_radius`.
+
+    The density models' height: it differs from the geodetic height
+    (`geodetic_kernel`, four square roots and two divisions) only by the small
+    angle between the radius and the ellipsoid's normal: by at most 0.56 m
+    below 100 km, 2.1 m below 400 km and 8.6 m below 2,000 km (tested against
+    ERFA), i.e. by less than 4e-5 of the density at 400 km.
+    """
+    r2 = x * x + y * y + z * z
+    return math.sqrt(r2) - ellipsoid_radius((x * x + y * y) / r2)
 
 
 @njit(cache=True)
@@ -116,6 +148,8 @@ __all__ = [
     "WGS84_F",
     "ecef_to_eci",
     "eci_to_ecef",
+    "ellipsoid_height",
+    "ellipsoid_radius",
     "geodetic",
     "geodetic_kernel",
 ]

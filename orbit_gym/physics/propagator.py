@@ -33,9 +33,10 @@ from .forces import (
     P_SUN,
     P_ZONAL,
     accelerations,
+    density_height,
     energy_sma_many,
 )
-from .geodesy import WGS84_A, geodetic
+from .geodesy import WGS84_A
 from .integrators import EVALUATIONS_PER_STEP, METHODS, integrate_batch
 from .limits import (
     DRAG_FLOOR_ALTITUDE,
@@ -420,11 +421,19 @@ def _floor_altitude(fm: ForceModel, min_altitude: float | None) -> float:
     return alt
 
 
+@njit(cache=True)
+def _heights(states: NDArray[np.float64], re: float, geodetic: float) -> NDArray[np.float64]:
+    out = np.empty(states.shape[0])
+    for i in range(states.shape[0]):
+        x, y, z = states[i, 0], states[i, 1], states[i, 2]
+        r = math.sqrt(x * x + y * y + z * z)
+        out[i] = density_height(x, y, z, r, 1.0 / r, re, geodetic)
+    return out
+
+
 def heights(states: NDArray[np.float64], fm: ForceModel) -> NDArray[np.float64]:
-    """Altitudes [m] of states (N, 6) as the force model measures them (geodetic over WGS-84, or |r| - r_earth)."""
-    if fm.params[P_GEODETIC] != 0.0:
-        return np.asarray(geodetic(states[:, :3])[2]).reshape(-1)
-    return np.sqrt(np.sum(states[:, :3] ** 2, axis=1)) - fm.r_earth
+    """Altitudes [m] of states (N, 6) as the force model measures them (`forces.density_height`)."""
+    return _heights(np.ascontiguousarray(states), fm.params[P_RE], fm.params[P_GEODETIC])
 
 
 def _check_limits(

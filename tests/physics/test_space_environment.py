@@ -85,6 +85,21 @@ def test_geodetic_matches_erfa_to_a_millimetre_from_the_surface_to_geo() -> None
         assert np.max(np.abs((lo - lon + math.pi) % (2 * math.pi) - math.pi)) < 1e-12
 
 
+def test_the_density_height_is_within_metres_of_the_geodetic_height() -> None:
+    from orbit_gym.physics.geodesy import WGS84_A, WGS84_B, ellipsoid_height, ellipsoid_radius
+
+    rng = np.random.default_rng(4)
+    c2 = rng.uniform(0.0, 1.0, 2000)
+    exact = WGS84_A * WGS84_B / np.sqrt(WGS84_A**2 * (1 - c2) + WGS84_B**2 * c2)
+    assert max(abs(ellipsoid_radius(float(c)) - e) for c, e in zip(c2, exact, strict=True)) < 4e-3
+    lat = np.radians(np.r_[rng.uniform(-90, 90, 3000), -90.0, 90.0, 0.0])
+    lon = rng.uniform(-math.pi, math.pi, lat.size)
+    for top, bound in ((100e3, 0.6), (400e3, 2.2), (2000e3, 9.0)):
+        h = rng.uniform(0.0, top, lat.size)
+        got = np.array([ellipsoid_height(*p) for p in erfa.gd2gc(1, lon, lat, h)])
+        assert np.max(np.abs(got - h)) < bound  # the radius is off the normal by < 0.2 deg
+
+
 def test_eci_to_ecef_turns_by_gmst() -> None:
     when = "2024-05-10T06:30:00"
     theta = gmst(when)
