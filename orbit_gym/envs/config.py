@@ -54,7 +54,8 @@ class OrbitKeepConfig:
     rotating_atmosphere: bool = True
     """the air co-rotates with the Earth (v_rel = v - omega x r)"""
     geodetic_height: bool = True
-    """density, altitude and the re-entry floor at the geodetic height over WGS-84 (False: |r| - R_EARTH, as
+    """density, altitude and the re-entry floor at the height over the WGS-84 ellipsoid (within 2.1 m of the
+    geodetic height below 400 km; False: |r| - R_EARTH, as
     before; over a 51.6 deg orbit that is 0-13 km lower, +13.5 % density on average)"""
 
     # spacecraft

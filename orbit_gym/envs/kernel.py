@@ -25,6 +25,7 @@ from orbit_gym.physics.forces import (
     density_height,
     drag_along_velocity,
     energy_sma,
+    j2_drag_model,
     j2_potential,
 )
 from orbit_gym.physics.integrators import EVALUATIONS_PER_STEP, METHODS, integrate
@@ -55,7 +56,7 @@ C_W_IN, C_W_TRACK, C_W_PROP, C_W_TERM, C_DV_SCALE, C_RATE_SCALE, C_E_SCALE, C_SM
     25,
 )
 C_PROP0 = 26
-C_GEODETIC = 27  # 1: density and altitude at the geodetic height over WGS-84, 0: at |r| - R
+C_GEODETIC = 27  # 1: density and altitude at the height over the WGS-84 ellipsoid, 0: at |r| - R
 N_CFG = 28
 
 # --- observation ---------------------------------------------------------------------------
@@ -140,14 +141,6 @@ def pack_config(config: OrbitKeepConfig) -> tuple[NDArray[np.float64], NDArray[n
 @njit(cache=True, error_model="numpy", inline="always")
 def _clip(x: float, lo: float, hi: float) -> float:
     return lo if x < lo else (hi if x > hi else x)
-
-
-@njit(cache=True, error_model="numpy", inline="always")
-def _force_model(cfg: NDArray[np.float64], bc: float) -> tuple[float, ...]:
-    """The `forces.unpack` tuple of the task's force model: two-body + J2 + drag, ballistic coefficient `bc`."""
-    mu, re = cfg[C_MU], cfg[C_RE]
-    c_j2 = 1.5 * cfg[C_J2] * mu * re * re
-    return (mu, c_j2, re, bc, cfg[C_OMEGA], cfg[C_GEODETIC], 2.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -272,7 +265,7 @@ def step_one(
         t0, t1, t2 = acc * u0, acc * u1, acc * u2
 
     bc = cfg[C_CDA] / (0.5 * (m0 + m1))
-    fm = _force_model(cfg, bc)
+    fm = j2_drag_model(cfg[C_MU], cfg[C_RE], cfg[C_J2], bc, cfg[C_OMEGA], cfg[C_GEODETIC])
     n_sub = int(cfg[C_NSUB])
     h = dt / n_sub
     method = int(cfg[C_METHOD])

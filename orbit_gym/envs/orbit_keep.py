@@ -63,9 +63,10 @@ class OrbitKeepEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
     Cowell propagation of two-body gravity + J2 + drag in an exponential-layer
     atmosphere (Vallado, *Fundamentals of Astrodynamics and Applications*,
     Table 8-4) that co-rotates with the Earth, its density taken at the
-    geodetic height over WGS-84, with fixed-step DOP853 at 200 s (~4 mm a
-    day). Solar activity is unknown to the agent: each
-    episode scales the density by a random factor in [0.3, 3].
+    height over the WGS-84 ellipsoid (within 2.1 m of the geodetic height),
+    with fixed-step DOP853 at 200 s (~4 mm a day). Solar activity is unknown
+    to the agent: each episode scales the density by a random factor in
+    [0.3, 3].
 
     **Tracked quantity.** The osculating semi-major axis swings by ~12 km
     twice an orbit under J2, which would drown a 500 m band. The env tracks
@@ -203,7 +204,7 @@ class OrbitKeepEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
       below the floor; the tracking term saturates at the outer box; start
       orbits keep their perigee above the floor; a rejected reset leaves the
       random stream untouched. Density, `altitude_m` and the re-entry floor
-      are now at the geodetic height over WGS-84 (they were at |r| - R, 0-13 km
+      are now at the height over the WGS-84 ellipsoid (they were at |r| - R, 0-13 km
       lower over a 51.6 deg orbit: +13.5 % density on average); decay is ~10 %
       slower at 350-420 km. `geodetic_height=False` gives the previous physics.
     """

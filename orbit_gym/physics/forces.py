@@ -54,7 +54,7 @@ P_BC = 3
 P_OMEGA = 4
 """params[P_OMEGA]: atmosphere rotation rate about z [rad/s] (0: non-rotating)"""
 P_GEODETIC = 5
-"""params[P_GEODETIC]: 1 to take density at the geodetic height over WGS-84, 0 at |r| - R"""
+"""params[P_GEODETIC]: 1 to take density at the height over the WGS-84 ellipsoid, 0 at |r| - R"""
 P_ZONAL = 6
 """params[P_ZONAL]: highest zonal degree (2..6)"""
 P_J3 = 7
@@ -104,6 +104,12 @@ def unpack(params: NDArray[np.float64], eph_t0: float = 0.0, eph_dt: float = 1.0
         eph_t0,
         eph_dt,
     )
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def j2_drag_model(mu: float, re: float, j2: float, bc: float, w: float, geodetic: float) -> tuple[float, ...]:
+    """The tuple `fm` of a two-body + J2 + drag model (no higher zonals, no Sun, Moon or radiation pressure)."""
+    return (mu, 1.5 * j2 * mu * re * re, re, bc, w, geodetic, 2.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -442,6 +448,7 @@ __all__ = [
     "drag_terms",
     "energy_sma",
     "energy_sma_many",
+    "j2_drag_model",
     "j2_energy",
     "j2_potential",
     "unpack",

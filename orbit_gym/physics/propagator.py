@@ -75,9 +75,11 @@ class ForceModel:
     `atmosphere` with ballistic coefficient C_D A / m [m^2/kg]
     (`atmosphere=None` or 0 turns it off), the atmosphere co-rotating at
     `omega_earth` [rad/s] about z when `rotating_atmosphere`, its density
-    taken at the geodetic height over WGS-84 (`geodetic_height`: by default
-    for the Earth, r_earth = 6378137 m; False: at |r| - r_earth; altitudes
-    and the re-entry floor of `propagate` follow the same rule); the Sun's and the Moon's gravity (`sun`, `moon`); solar
+    taken at the height over the WGS-84 ellipsoid (`geodetic_height`, the
+    default for the Earth, r_earth = 6378137 m: `geodesy.ellipsoid_height`,
+    within 2.1 m of the geodetic height below 400 km; False: at |r| -
+    r_earth; altitudes and the re-entry floor of `propagate` follow the same
+    rule); the Sun's and the Moon's gravity (`sun`, `moon`); solar
     radiation pressure on a Sun-facing plate of area-to-mass ratio
     `srp_area_to_mass` [m^2/kg] with reflectivity coefficient `c_r` [-],
     in the Earth's conical shadow. The Sun, the Moon and radiation pressure
