@@ -249,13 +249,17 @@ class Range:
         return f"{'(' if self.low_open else '['}{self.low:g}, {self.high:g}]{unit}"
 
 
-def real_number(name: str, value: Any, valid: str) -> float:
-    """`value` as a finite float; a bool, a string or anything but an int or float is a ValueError."""
+def real_number(name: str, value: Any, valid: str = "") -> float:
+    """`value` as a finite float; a bool, a string or anything but an int or float is a ValueError.
+
+    `valid` (a range, e.g. "[1, 100] m") goes into the messages.
+    """
     if isinstance(value, bool | np.bool_) or not isinstance(value, int | float | np.integer | np.floating):
-        raise ValueError(f"{name}: must be a real number in {valid} (got {value!r} of type {type(value).__name__})")
+        where = f" in {valid}" if valid else ""
+        raise ValueError(f"{name}: must be a real number{where} (got {value!r} of type {type(value).__name__})")
     x = float(value)
     if not math.isfinite(x):
-        raise ValueError(f"{name}: must be in {valid} (got {value!r})")
+        raise ValueError(f"{name}: must be {'in ' + valid if valid else 'a finite real number'} (got {value!r})")
     return x
 
 

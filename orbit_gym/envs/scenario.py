@@ -15,9 +15,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from orbit_gym.physics import R_EARTH
-from orbit_gym.physics._validation import finite_scalar
 
-from .config import ECCENTRICITY_LIMIT, SCALE_RANGE, OrbitKeepConfig
+from .config import ECCENTRICITY_LIMIT, SCALE_RANGE, OrbitKeepConfig, real_number
 from .kernel import D_ARG_LAT, D_ARGP, D_ECC, D_OFFSET, D_RAAN, D_RHO, N_DRAWS
 
 RESET_OPTIONS = {
@@ -87,9 +86,7 @@ def draw_scenario(rng: np.random.Generator, config: OrbitKeepConfig, pinned: Pin
 
 def _check_option(key: str, value: Any, config: OrbitKeepConfig) -> float:
     name = f"options[{key!r}]"
-    if isinstance(value, bool | np.bool_) or not isinstance(value, int | float | np.integer | np.floating):
-        raise ValueError(f"{name}: must be a real number (got {value!r} of type {type(value).__name__})")
-    x = finite_scalar(name, value)
+    x = real_number(name, value)
     if key == "density_scale" and not SCALE_RANGE.low <= x <= SCALE_RANGE.high:
         raise ValueError(f"{name}: must be in {SCALE_RANGE.text()} (got {value!r})")
     if key == "eccentricity" and not 0.0 <= x < ECCENTRICITY_LIMIT:

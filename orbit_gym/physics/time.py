@@ -20,7 +20,6 @@ from typing import Any
 
 import numpy as np
 from numba import njit
-from numpy.typing import NDArray
 
 J2000 = datetime(2000, 1, 1, 12, 0, 0, tzinfo=timezone.utc)
 """The reference epoch J2000.0 (2000-01-01T12:00:00), here in UTC."""
@@ -32,9 +31,6 @@ DAY = 86400.0
 """Seconds in a day [s] (leap seconds ignored)."""
 
 _TWO_PI = 2.0 * math.pi
-
-Epoch = datetime | date | str | float
-"""What the API accepts as a time: datetime (UTC), date (its midnight UTC), ISO 8601 string, or seconds since J2000."""
 
 
 def seconds_since_j2000(when: Any, name: str = "when") -> float:
@@ -99,19 +95,12 @@ def gmst(when: Any) -> float:
     return float(gmst_kernel(seconds_since_j2000(when)))
 
 
-def gmst_many(t: NDArray[np.float64]) -> NDArray[np.float64]:
-    """`gmst_kernel` over an array of times [s since J2000]."""
-    return np.array([gmst_kernel(float(x)) for x in np.asarray(t, dtype=np.float64).reshape(-1)]).reshape(np.shape(t))
-
-
 __all__ = [
     "DAY",
     "J2000",
     "JD_J2000",
-    "Epoch",
     "gmst",
     "gmst_kernel",
-    "gmst_many",
     "julian_centuries",
     "seconds_since_j2000",
     "to_datetime",
