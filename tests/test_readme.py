@@ -55,7 +55,7 @@ def test_physics_reentry_block_runs() -> None:
 
 
 def test_space_environment_block_runs() -> None:
-    section = README.split("### The space environment\n", 1)[1].split("\n## ", 1)[0]
+    section = README.split("### The space environment\n", 1)[1].split("\n## ", 1)[0].split("\n### ", 1)[0]
     (block,) = re.findall(r"```python\n(.*?)```", section, re.S)
     out = io.StringIO()
     namespace: dict[str, object] = {}
@@ -72,3 +72,15 @@ def test_files_the_readme_shows_are_in_the_repository() -> None:
     for path in images:
         assert (ROOT / path).is_file(), path
     assert (ROOT / "agents" / "pretrained" / "eval" / "metrics.md").read_text().strip() in README
+
+
+def test_atmosphere_block_runs() -> None:
+    section = README.split("### The atmosphere: NRLMSIS 2.1 at table cost\n", 1)[1].split("\n## ", 1)[0]
+    (block,) = re.findall(r"```python\n(.*?)```", section, re.S)
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        exec(compile(block, "README.md", "exec"), {})
+    printed = out.getvalue()
+    for value in ("5.91e-12", "1.29e-11", "5.94e-13", ": 926 m", ": 59 m"):
+        assert value in printed, value  # the comments say what it prints
+    assert "5.91e-12, then 1.29e-11" in block and "# 5.94e-13" in block and "# 926, 59" in block

@@ -276,7 +276,7 @@ def step_one(
     # is checked after each step: below the floor the episode ends there; a step that breaks down (only
     # possible deep in the air, the config keeps the drag resolved above the floor) is undone.
     drag_dv = 0.0
-    g0 = drag_along_velocity(y, fm, table, rho) if bc > 0.0 else 0.0
+    g0 = drag_along_velocity(y, fm, table, rho, 0.0, NO_EPHEMERIS) if bc > 0.0 else 0.0
     taken = 0
     fell = False
     t_start = sim[S_TIME]
@@ -288,7 +288,7 @@ def step_one(
             y[0], y[1], y[2], y[3], y[4], y[5] = p0, p1, p2, p3, p4, p5
             fell = True
             break
-        g1 = drag_along_velocity(y, fm, table, rho) if bc > 0.0 else 0.0
+        g1 = drag_along_velocity(y, fm, table, rho, 0.0, NO_EPHEMERIS) if bc > 0.0 else 0.0
         drag_dv += 0.5 * h * (g0 + g1)
         g0 = g1
         taken += 1

@@ -2,7 +2,8 @@
 
 The public API: constants, rv <-> elements, anomalies,
 frames, time (`gmst`), geodesy (`eci_to_ecef`, `geodetic`), the Sun and the
-Moon, the Earth's shadow, the space-weather history, atmospheres,
+Moon, the Earth's shadow, the space-weather history, atmospheres (layer
+tables and `NRLMSISTable`, NRLMSIS 2.1 at table cost),
 `ForceModel` (J2..J6, drag, Sun, Moon, radiation pressure) and `propagate` (which raises
 `ReentryError` below its floor; `limits` holds where a fixed step stops
 describing the physics).
@@ -43,6 +44,7 @@ from .ephemeris import AU, MU_MOON, MU_SUN, moon_position, sun_position
 from .frames import local_orbital_matrix, lvlh_matrix, rot313, rtn_matrix
 from .geodesy import ecef_to_eci, eci_to_ecef, geodetic
 from .kepler import kepler_propagate
+from .nrlmsis import NRLMSISTable
 from .propagator import DEFAULT_STEPS, ForceModel, ReentryError, propagate
 from .shadow import shadow_fraction
 from .space_weather import space_weather
@@ -63,6 +65,7 @@ __all__ = [
     "Atmosphere",
     "Exponential",
     "ForceModel",
+    "NRLMSISTable",
     "OrbitalElements",
     "PiecewiseExponential",
     "ReentryError",

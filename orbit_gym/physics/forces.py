@@ -40,6 +40,7 @@ from numpy.typing import NDArray
 
 from .atmosphere import density_kernel
 from .geodesy import WGS84_A, ellipsoid_height, ellipsoid_radius
+from .nrlmsis import msis_density
 from .shadow import shadow_kernel
 
 # --- packed parameter vector (ForceModel.params) -------------------------------------------
@@ -65,12 +66,16 @@ P_MU_MOON = 12
 """params[P_MU_MOON]: the Moon's gravitational parameter [m^3/s^2] (0: no lunar gravity)"""
 P_SRP = 13
 """params[P_SRP]: P_sun C_R A/m, the radiation-pressure acceleration at 1 AU in full Sun [m/s^2] (0: none)"""
-N_PARAMS = 14
+P_ATM = 14
+"""params[P_ATM]: 1: density from the NRLMSIS coefficient rows of the time table (`nrlmsis`); 0: from `table`"""
+N_PARAMS = 15
 
 # --- unpacked tuple `fm` passed to `acceleration` ------------------------------------------
 F_MU, F_CJ2, F_RE, F_BC, F_W, F_GEO, F_ZONAL, F_J3 = 0, 1, 2, 3, 4, 5, 6, 7
-F_MU_SUN, F_MU_MOON, F_SRP, F_EPH_T0, F_EPH_DT = 11, 12, 13, 14, 15
-N_FM = 16
+F_MU_SUN, F_MU_MOON, F_SRP, F_EPH_T0, F_EPH_DT, F_ATM = 11, 12, 13, 14, 15, 16
+N_FM = 17
+EPH_ATM_COLUMN = 6
+"""first column of the NRLMSIS coefficient rows in the time table (after the Sun and the Moon)"""
 
 AU = 1.495978707e11
 """Astronomical unit [m] (IAU 2012), the distance of P_SUN."""
@@ -103,13 +108,14 @@ def unpack(params: NDArray[np.float64], eph_t0: float = 0.0, eph_dt: float = 1.0
         params[P_SRP],
         eph_t0,
         eph_dt,
+        params[P_ATM],
     )
 
 
 @njit(cache=True, error_model="numpy", inline="always")
 def j2_drag_model(mu: float, re: float, j2: float, bc: float, w: float, geodetic: float) -> tuple[float, ...]:
     """The tuple `fm` of a two-body + J2 + drag model (no higher zonals, no Sun, Moon or radiation pressure)."""
-    return (mu, 1.5 * j2 * mu * re * re, re, bc, w, geodetic, 2.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0)
+    return (mu, 1.5 * j2 * mu * re * re, re, bc, w, geodetic, 2.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -150,23 +156,35 @@ def drag_terms(
     fm: tuple[float, ...],
     table: NDArray[np.float64],
     rho_scale: float,
+    t: float,
+    eph: NDArray[np.float64],
 ) -> tuple[float, float, float, float]:
     """(c, v_rel) with the drag acceleration c * v_rel [m/s^2]: c = -1/2 rho B |v_rel| [1/s].
 
-    v_rel = v - omega x r [m/s], omega = (0, 0, fm[F_W]) [rad/s]; rho at `density_height`.
+    v_rel = v - omega x r [m/s], omega = (0, 0, fm[F_W]) [rad/s]; rho from the
+    layer `table` at `density_height`, or, when fm[F_ATM] is set, NRLMSIS at
+    time `t` [s] from the coefficient rows of the time table `eph`.
     """
     w = fm[F_W]
     ux = vx + w * y
     uy = vy - w * x
     uz = vz
-    h = density_height(x, y, z, r, inv_r, fm[F_RE], fm[F_GEO])
-    c = -0.5 * rho_scale * density_kernel(h, table) * fm[F_BC] * math.sqrt(ux * ux + uy * uy + uz * uz)
+    if fm[F_ATM] != 0.0:
+        rho = msis_density(x, y, z, t, fm[F_EPH_T0], fm[F_EPH_DT], eph, EPH_ATM_COLUMN)
+    else:
+        rho = density_kernel(density_height(x, y, z, r, inv_r, fm[F_RE], fm[F_GEO]), table)
+    c = -0.5 * rho_scale * rho * fm[F_BC] * math.sqrt(ux * ux + uy * uy + uz * uz)
     return c, ux, uy, uz
 
 
 @njit(cache=True, error_model="numpy", inline="always")
 def drag_along_velocity(
-    y: NDArray[np.float64], fm: tuple[float, ...], table: NDArray[np.float64], rho_scale: float
+    y: NDArray[np.float64],
+    fm: tuple[float, ...],
+    table: NDArray[np.float64],
+    rho_scale: float,
+    t: float,
+    eph: NDArray[np.float64],
 ) -> float:
     """Drag deceleration along the velocity [m/s^2], -a_drag . v/|v| = 1/2 rho B |v_rel| (v_rel . v/|v|).
 
@@ -175,7 +193,7 @@ def drag_along_velocity(
     """
     x, yy, z, vx, vy, vz = y[0], y[1], y[2], y[3], y[4], y[5]
     r = math.sqrt(x * x + yy * yy + z * z)
-    c, ux, uy, uz = drag_terms(x, yy, z, vx, vy, vz, r, 1.0 / r, fm, table, rho_scale)
+    c, ux, uy, uz = drag_terms(x, yy, z, vx, vy, vz, r, 1.0 / r, fm, table, rho_scale, t, eph)
     return -c * (ux * vx + uy * vy + uz * vz) / math.sqrt(vx * vx + vy * vy + vz * vz)
 
 
@@ -290,7 +308,7 @@ def acceleration(
         az += bz
 
     if fm[F_BC] > 0.0:
-        c, ux, uy, uz = drag_terms(x, y, z, vx, vy, vz, r, inv_r, fm, table, rho_scale)
+        c, ux, uy, uz = drag_terms(x, y, z, vx, vy, vz, r, inv_r, fm, table, rho_scale, t, eph)
         ax += c * ux
         ay += c * uy
         az += c * uz

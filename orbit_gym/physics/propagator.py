@@ -14,12 +14,14 @@ from numpy.typing import NDArray
 from orbit_gym._threading import PARALLEL_LOCK, run_parallel
 
 from ._validation import finite_array, finite_scalar, nonnegative_scalar, positive_scalar
-from .atmosphere import Atmosphere, floored_table
+from .atmosphere import VALLADO_TABLE, Atmosphere, floored_table
 from .constants import J2_EARTH, MU_EARTH, OMEGA_EARTH, R_EARTH, ZONALS_EGM96
 from .ephemeris import MU_MOON, MU_SUN, moon_kernel, sun_kernel
 from .forces import (
+    EPH_ATM_COLUMN,
     N_PARAMS,
     NO_EPHEMERIS,
+    P_ATM,
     P_BC,
     P_GEODETIC,
     P_J2,
@@ -47,6 +49,7 @@ from .limits import (
     max_step,
     max_thrust_acceleration,
 )
+from .nrlmsis import ROW_LENGTH, NRLMSISTable
 from .time import seconds_since_j2000
 
 DEFAULT_STEPS: dict[str, float] = {"rk4": 10.0, "dop853": 180.0}
@@ -73,7 +76,8 @@ class ForceModel:
     body of equatorial radius `r_earth` [m] up to `zonal_degree` (2..6; J3..J6
     are EGM96's, `constants.ZONALS_EGM96`; `j2=0` turns J2 off); drag from
     `atmosphere` with ballistic coefficient C_D A / m [m^2/kg]
-    (`atmosphere=None` or 0 turns it off), the atmosphere co-rotating at
+    (`atmosphere=None` or 0 turns it off; an `NRLMSISTable` follows the
+    epoch's space weather, day and night), the atmosphere co-rotating at
     `omega_earth` [rad/s] about z when `rotating_atmosphere`, its density
     taken at the height over the WGS-84 ellipsoid (`geodetic_height`, the
     default for the Earth, r_earth = 6378137 m: `geodesy.ellipsoid_height`,
@@ -90,7 +94,7 @@ class ForceModel:
     mu: float = MU_EARTH
     r_earth: float = R_EARTH
     j2: float = J2_EARTH
-    atmosphere: Atmosphere | None = None
+    atmosphere: Atmosphere | NRLMSISTable | None = None
     ballistic_coefficient: float = 0.0
     rotating_atmosphere: bool = True
     omega_earth: float = OMEGA_EARTH
@@ -112,9 +116,10 @@ class ForceModel:
         j2 = finite_scalar("j2", self.j2)
         bc = nonnegative_scalar("ballistic_coefficient", self.ballistic_coefficient, "m^2/kg")
         omega = finite_scalar("omega_earth", self.omega_earth, "rad/s")
-        if self.atmosphere is not None and not isinstance(self.atmosphere, Atmosphere):
-            kinds = "None or an Atmosphere (Exponential, PiecewiseExponential)"
+        if self.atmosphere is not None and not isinstance(self.atmosphere, Atmosphere | NRLMSISTable):
+            kinds = "None, an Atmosphere (Exponential, PiecewiseExponential) or an NRLMSISTable"
             raise ValueError(f"atmosphere: must be {kinds}, got {self.atmosphere!r}")
+        msis = isinstance(self.atmosphere, NRLMSISTable)
         if isinstance(self.zonal_degree, bool) or self.zonal_degree not in ZONAL_DEGREES:
             raise ValueError(f"zonal_degree: must be an integer in [2, 6] (got {self.zonal_degree!r})")
         area = nonnegative_scalar("srp_area_to_mass", self.srp_area_to_mass, "m^2/kg")
@@ -132,8 +137,13 @@ class ForceModel:
                 f"geodetic_height: heights over WGS-84 need the Earth's r_earth = {WGS84_A} m (got {r_earth!r})"
             )
         epoch = None if self.epoch is None else seconds_since_j2000(self.epoch, "epoch")
-        if epoch is None and (self.sun or self.moon or area > 0.0):
-            raise ValueError("epoch: the Sun, the Moon and radiation pressure need an epoch (a datetime or ISO date)")
+        if epoch is None and (self.sun or self.moon or area > 0.0 or msis):
+            raise ValueError(
+                "epoch: the Sun, the Moon, radiation pressure and the NRLMSIS atmosphere need an epoch "
+                "(a datetime or ISO date)"
+            )
+        if msis and not geodetic_height:
+            raise ValueError("geodetic_height: the NRLMSIS atmosphere takes geodetic heights over WGS-84 (got False)")
         params = np.zeros(N_PARAMS)
         params[P_MU] = mu
         params[P_RE] = r_earth
@@ -146,13 +156,18 @@ class ForceModel:
         params[P_MU_SUN] = MU_SUN if self.sun else 0.0
         params[P_MU_MOON] = MU_MOON if self.moon else 0.0
         params[P_SRP] = P_SUN * c_r * area
+        params[P_ATM] = 1.0 if msis and params[P_BC] > 0.0 else 0.0
         params.flags.writeable = False
         object.__setattr__(self, "params", params)
         object.__setattr__(self, "epoch_s", epoch)
 
     @property
     def table(self) -> NDArray[np.float64]:
-        """The atmosphere's layer table (a harmless placeholder when drag is off)."""
+        """The atmosphere's layer table (a harmless placeholder when drag is off). For NRLMSIS, which the
+        kernels read from the time table, Vallado's table: it sizes the step limits at the floor (100 km, where
+        both give ~5e-7 kg/m^3)."""
+        if isinstance(self.atmosphere, NRLMSISTable):
+            return VALLADO_TABLE
         return _EMPTY_TABLE if self.atmosphere is None else self.atmosphere.table
 
     @property
@@ -164,11 +179,14 @@ class ForceModel:
     def needs_ephemeris(self) -> bool:
         """Whether the forces need the Sun's or the Moon's position."""
         p = self.params
-        return bool(p[P_MU_SUN] != 0.0 or p[P_MU_MOON] != 0.0 or p[P_SRP] != 0.0)
+        return bool(p[P_MU_SUN] != 0.0 or p[P_MU_MOON] != 0.0 or p[P_SRP] != 0.0 or p[P_ATM] != 0.0)
 
     def ephemeris(self, start: float, end: float) -> tuple[NDArray[np.float64], float, float]:
-        """(table, t0, dt): Sun and Moon positions [m] every `EPHEMERIS_STEP` s covering t in [start, end] [s].
+        """(table, t0, dt): the time table every `EPHEMERIS_STEP` s covering t in [start, end] [s].
 
+        Columns 0-5: Sun and Moon positions [m] (zero when no force needs
+        them); with the NRLMSIS atmosphere, then its coefficient rows
+        (`NRLMSISTable.coefficient_rows`, from column `forces.EPH_ATM_COLUMN`).
         Times t are seconds after the epoch; the table has margins for the
         cubic interpolation of `forces.body_positions`.
         """
@@ -176,7 +194,17 @@ class ForceModel:
             return NO_EPHEMERIS, 0.0, 1.0
         t0 = math.floor(start / EPHEMERIS_STEP) * EPHEMERIS_STEP - EPHEMERIS_STEP
         n = max(4, math.ceil((end - t0) / EPHEMERIS_STEP) + 3)
-        return _ephemeris_table(self.epoch_s + t0, EPHEMERIS_STEP, n), t0, EPHEMERIS_STEP
+        p = self.params
+        bodies = p[P_MU_SUN] != 0.0 or p[P_MU_MOON] != 0.0 or p[P_SRP] != 0.0
+        if p[P_ATM] == 0.0:
+            return _ephemeris_table(self.epoch_s + t0, EPHEMERIS_STEP, n), t0, EPHEMERIS_STEP
+        assert isinstance(self.atmosphere, NRLMSISTable)
+        table = np.zeros((n, EPH_ATM_COLUMN + ROW_LENGTH))
+        if bodies:
+            table[:, :EPH_ATM_COLUMN] = _ephemeris_table(self.epoch_s + t0, EPHEMERIS_STEP, n)
+        times = self.epoch_s + t0 + EPHEMERIS_STEP * np.arange(n)
+        table[:, EPH_ATM_COLUMN:] = self.atmosphere.coefficient_rows(times)
+        return table, t0, EPHEMERIS_STEP
 
     def acceleration(
         self, state: Any, thrust: Any = None, *, thrust_frame: str = "eci", t: Any = 0.0

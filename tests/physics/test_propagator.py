@@ -361,7 +361,7 @@ def test_propagate_rejects_bad_input(kwargs: dict[str, object], message: str) ->
         ({"r_earth": 0.0}, r"r_earth: must be > 0 m"),
         ({"j2": math.nan}, r"j2: must be a finite real number"),
         ({"ballistic_coefficient": -0.01}, r"ballistic_coefficient: must be >= 0 m\^2/kg"),
-        ({"atmosphere": "msis"}, r"atmosphere: must be None or an Atmosphere"),
+        ({"atmosphere": "msis"}, r"atmosphere: must be None, an Atmosphere"),
         ({"omega_earth": math.inf}, r"omega_earth: must be a finite real number"),
     ],
 )

@@ -362,8 +362,8 @@ def test_the_parser_reads_both_celestrak_formats() -> None:
 @pytest.mark.parametrize(
     ("kwargs", "message"),
     [
-        ({"sun": True}, r"epoch: the Sun, the Moon and radiation pressure need an epoch"),
-        ({"srp_area_to_mass": 0.01}, r"epoch: the Sun, the Moon and radiation pressure need an epoch"),
+        ({"sun": True}, r"epoch: the Sun, the Moon, radiation pressure and the NRLMSIS"),
+        ({"srp_area_to_mass": 0.01}, r"epoch: the Sun, the Moon, radiation pressure and the NRLMSIS"),
         ({"epoch": "the day after tomorrow"}, r"epoch: not an ISO 8601 date"),
         ({"zonal_degree": 7}, r"zonal_degree: must be an integer in \[2, 6\]"),
         ({"zonal_degree": 1}, r"zonal_degree: must be an integer in \[2, 6\]"),

@@ -1,0 +1,485 @@
+"""NRLMSIS 2.1 at table cost: thermospheric density from a fitted surrogate of the model.
+
+NRLMSIS 2.x (Emmert et al. 2021, *Earth and Space Science* 8, e2020EA001321;
+2.1: Emmert et al. 2022, *JGR Space Physics* 127, e2022JA030896) describes
+the thermosphere by a Bates temperature profile and per-species diffusive
+density profiles whose parameters are linear in a set of global basis
+functions of latitude, local time, season, UT/longitude, F10.7 and Ap. This
+module keeps that structure and fits it to the model's own output (pymsis,
+offline, at explicit indices; `data/build_nrlmsis_table.py`):
+
+- temperature: T(zeta) = T_inf - (T_inf - T_B) exp(-sigma zeta), the Bates
+  profile in geopotential height zeta above 120 km (`geopotential`, WGS-84
+  normal gravity), sigma = (dT/dzeta)_B / (T_inf - T_B);
+- density: the mass density of five species groups (N2 + O2 + Ar + NO,
+  O + N, He, H, anomalous O), each log rho_g = A_g + p_g ln(T / T_inf)
+  + q_g W with W = g0 u / k * int_0^zeta dzeta / T (closed form for the Bates
+  profile; p = -(1 + alpha) and q = -m / u of a diffusive species; here both
+  are fitted), anomalous O as A + a fixed shape in height;
+- the 16 profile parameters (T_inf, T_B, gradient, 4 x (A, p, q), A_aO) are
+  each sum_s sum_q W[s, q, i] S_s(lat, LST) Q_q(t): 44 spatial functions
+  S_s = P_n^m(sin lat) (cos, sin)(m LST), m <= 3, n <= 7, times 156 temporal
+  ones Q_q (F10.7 and its 81-day mean to second order, annual and
+  semiannual harmonics, the UT harmonics that carry the longitude and
+  geomagnetic-pole structure, and three functions of Ap).
+
+Because the spatial and temporal parts separate, the coefficients of the 44
+spatial functions depend on time alone: `coefficient_rows` contracts them for
+a list of times (indices interpolated from the space-weather history, or
+fixed), folding the Sun's local-time rotation in, and the kernel
+(`msis_density`) evaluates one point with 704 multiply-adds, interpolating
+linearly between rows an hour apart. Accuracy against pymsis (NRLMSIS 2.1,
+random points 200-700 km, all latitudes and local times, F10.7 65-300, Ap
+0-400): see `tests/physics/test_nrlmsis.py` and the README.
+
+Inputs outside the fitted domain are clamped: F10.7 and its mean to
+[F107_MIN, F107_MAX], Ap to [0, AP_MAX], F10.7 - F10.7a to +-DF_MAX. Heights
+are fitted from 180 to 800 km; below 120 km the density continues with the
+scale height at 120 km and is held constant below 90 km (the re-entry floor
+stops a propagation at 100 km).
+
+NRLMSIS is NRL software under its own academic, non-commercial licence
+(NRL-SOF-014-1); the coefficients here are a fit to its output, made with
+pymsis (MIT). `data/README.md` states the provenance.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass, field
+from datetime import datetime, timezone
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numba import carray, njit, types
+from numba.core import cgutils
+from numba.extending import intrinsic
+from numpy.typing import NDArray
+
+from ._validation import finite_array
+from .geodesy import WGS84_A, WGS84_E2, WGS84_F, geodetic_kernel
+from .space_weather import history
+from .time import DAY, J2000, gmst_kernel, seconds_since_j2000, to_datetime
+
+DATA_FILE = Path(__file__).resolve().parent / "data" / "nrlmsis_table.npz"
+
+N_SPATIAL = 44
+"""spatial functions P_n^m(sin lat) (cos, sin)(m LST), m <= 3, m <= n <= 7"""
+N_TEMPORAL = 156
+"""temporal functions of (day of year, UT, F10.7, F10.7a, Ap) (`temporal_basis`)"""
+N_OUT = 16
+"""profile parameters: T_inf [K], T_B [K], (dT/dzeta)_B [K/km], then (A, p, q) of N2-like, O, He, H, then A_aO"""
+N_COEF = N_SPATIAL * N_OUT
+
+ZETA_B_HEIGHT = 120e3
+"""geodetic height [m] whose geopotential is the profile's base (zeta = 0)"""
+AO_H0 = 100e3
+"""first height [m] of the anomalous-oxygen shape table"""
+AO_DH = 10e3
+"""its spacing [m]"""
+N_AO = 141
+"""its length (100 to 1500 km)"""
+ROW_LENGTH = N_COEF + N_AO
+
+F107_MIN, F107_MAX = 60.0, 310.0
+"""fitted range of F10.7 and of its 81-day mean [sfu]"""
+DF_MAX = 160.0
+"""fitted range of |F10.7 - F10.7a| [sfu]"""
+AP_MAX = 400.0
+"""fitted range of daily Ap [-]"""
+
+G0 = 9.80665
+"""standard gravity [m/s^2], the geopotential's unit"""
+K_B = 1.380649e-23
+"""Boltzmann constant [J/K] (SI 2019)"""
+AMU = 1.66053906660e-27
+"""atomic mass constant [kg] (CODATA 2018)"""
+_GAMMA_E = 9.7803253359
+"""WGS-84 normal gravity at the equator [m/s^2]"""
+_GAMMA_P = 9.8321849378
+"""WGS-84 normal gravity at the poles [m/s^2]"""
+_K_SOMIGLIANA = (WGS84_A * (1.0 - WGS84_F) * _GAMMA_P - WGS84_A * _GAMMA_E) / (WGS84_A * _GAMMA_E)
+_M_GEO = 0.00344978650684
+"""omega^2 a^2 b / GM of WGS-84 [-]"""
+_M_MEAN_BASE = 26.0
+"""mean molecular mass [u] near 120 km, for the scale height below the base"""
+_ZETA_HOLD = -30e3
+"""geopotential [m] below the base under which the density is held constant"""
+
+
+# --- kernels ------------------------------------------------------------------------------------------------
+@njit(cache=True, error_model="numpy", inline="always")
+def geopotential(h: float, s2: float) -> float:
+    """Geopotential height [m] of geodetic height `h` [m] at geodetic latitude with sin^2 = `s2`.
+
+    zeta = (1/g0) int_0^h gamma dh with WGS-84 normal gravity: Somigliana's
+    surface value and the second-order free-air reduction (NIMA TR8350.2,
+    Eqs. 4-1 and 4-3), gamma = gamma_0 [1 - 2 (1 + f + m - 2 f s2) h/a + 3 h^2/a^2].
+    """
+    gamma0 = _GAMMA_E * (1.0 + _K_SOMIGLIANA * s2) / math.sqrt(1.0 - WGS84_E2 * s2)
+    return gamma0 / G0 * (h - (1.0 + WGS84_F + _M_GEO - 2.0 * WGS84_F * s2) * h * h / WGS84_A + h**3 / WGS84_A**2)
+
+
+@intrinsic
+def _stack_pointer(typingctx: Any, size: Any) -> Any:
+    """A pointer to `size` (a literal) float64 on the stack of the compiled function (its entry block)."""
+    if not isinstance(size, types.IntegerLiteral):
+        return None
+    n = size.literal_value
+
+    def codegen(context: Any, builder: Any, signature: Any, args: Any) -> Any:
+        return cgutils.alloca_once(builder, context.get_value_type(types.float64), size=n)
+
+    return types.CPointer(types.float64)(size), codegen
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def spatial_into(s: float, c: float, ca: float, sa: float, out: NDArray[np.float64]) -> None:
+    """The 44 spatial functions S_j into `out`: for m = 0..3, n = m..7, P_n^m(s) (m = 0), then
+    P_n^m(s) cos(m a), P_n^m(s) sin(m a).
+
+    `s`, `c`: sine and cosine of the latitude; (`ca`, `sa`): of the angle a
+    (local solar time, or right ascension once the Sun's rotation is folded
+    into the coefficients). P_n^m unnormalised, without the Condon-Shortley
+    phase, by the standard recurrences (Abramowitz & Stegun 8.5.3, 8.6.18).
+    """
+    j = 0
+    pmm = 1.0
+    cm, sm = 1.0, 0.0  # cos(m a), sin(m a)
+    for m in range(4):
+        if m > 0:
+            pmm *= (2 * m - 1) * c
+            cm, sm = cm * ca - sm * sa, sm * ca + cm * sa
+        p_prev, p = 0.0, pmm
+        for n in range(m, 8):
+            if n == m + 1:
+                p_prev, p = p, (2 * m + 1) * s * pmm
+            elif n > m + 1:
+                p_prev, p = p, ((2 * n - 1) * s * p - (n + m - 1) * p_prev) / (n - m)
+            if m == 0:
+                out[j] = p
+                j += 1
+            else:
+                out[j] = p * cm
+                out[j + 1] = p * sm
+                j += 2
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _parameters(
+    basis: NDArray[np.float64], a: NDArray[np.float64], b: NDArray[np.float64], col0: int, w: float, out: Any
+) -> None:
+    """out[i] = (1 - w) (S . a_i) + w (S . b_i): the 16 parameters of two rows (parameter-major), lerped in time.
+
+    Reassociation lets the 44-term dot products vectorise; nothing else here
+    is reordered.
+    """
+    for i in range(N_OUT):
+        o = col0 + i * N_SPATIAL
+        sa = 0.0
+        sb = 0.0
+        for j in range(N_SPATIAL):
+            sa += basis[j] * a[o + j]
+            sb += basis[j] * b[o + j]
+        out[i] = sa + w * (sb - sa)
+
+
+@njit(cache=True)
+def _spatial_many(lat: NDArray[np.float64], angle: NDArray[np.float64]) -> NDArray[np.float64]:
+    out = np.empty((lat.size, N_SPATIAL))
+    for i in range(lat.size):
+        spatial_into(math.sin(lat[i]), math.cos(lat[i]), math.cos(angle[i]), math.sin(angle[i]), out[i])
+    return out
+
+
+def spatial_values(lat: Any, angle: Any) -> NDArray[np.float64]:
+    """The 44 spatial functions (..., 44) at latitude `lat` [rad] and angle `angle` [rad] (`spatial_into`)."""
+    la, an = np.broadcast_arrays(np.asarray(lat, dtype=np.float64), np.asarray(angle, dtype=np.float64))
+    return _spatial_many(np.ascontiguousarray(la.reshape(-1)), np.ascontiguousarray(an.reshape(-1))).reshape(
+        (*la.shape, N_SPATIAL)
+    )
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def bates_terms(zeta: float, t_inf: float, t_b: float, sigma: float) -> tuple[float, float]:
+    """(ln(T / T_inf), W) at geopotential `zeta` [m] above the base of a Bates profile (T_inf, T_B [K], sigma [1/m]).
+
+    T = T_inf - (T_inf - T_B) exp(-sigma zeta) (Bates 1959; NRLMSIS 2.0 above
+    its base); W = (g0 u / k) int_0^zeta dzeta / T = (g0 u / k) (sigma zeta +
+    ln(T / T_B)) / (sigma T_inf) [1/u], so that a diffusive species of mass m
+    has ln n = const - (1 + alpha) ln T - m W.
+    """
+    t = t_inf - (t_inf - t_b) * math.exp(-sigma * zeta)
+    return math.log(t / t_inf), (sigma * zeta + math.log(t / t_b)) * (G0 * AMU / K_B) / (sigma * t_inf)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def profile_density(h: float, s2: float, p: Any, row: NDArray[np.float64], ao0: int) -> float:
+    """Mass density [kg/m^3] at geodetic height `h` [m], sin^2(lat) `s2`, from the 16 profile parameters `p`.
+
+    `row[ao0:ao0 + N_AO]` is the anomalous-oxygen shape (log density relative
+    to 550 km every AO_DH from AO_H0). Parameters are kept physical (T_inf >
+    T_B + 1 K, sigma in (1e-7, 1e-3) 1/m) so that any input gives a finite,
+    positive density.
+    """
+    t_inf = min(max(p[0], 300.0), 6000.0)
+    t_b = min(max(p[1], 100.0), t_inf - 1.0)
+    sigma = min(max(p[2] * 1e-3 / (t_inf - t_b), 1e-7), 1e-3)
+    zeta = geopotential(h, s2) - geopotential(ZETA_B_HEIGHT, s2)
+    below = 0.0
+    if zeta < 0.0:
+        below = max(zeta, _ZETA_HOLD)
+        zeta = 0.0
+    lg, w = bates_terms(zeta, t_inf, t_b, sigma)
+    rho = 0.0
+    for g in range(4):
+        rho += math.exp(min(p[3 + 3 * g] + p[4 + 3 * g] * lg + p[5 + 3 * g] * w, 0.0))
+    u = (h - AO_H0) / AO_DH
+    k = min(max(math.floor(u), 0), N_AO - 2)
+    f = u - k  # linear in the table, extrapolated beyond its ends
+    shape = row[ao0 + k] + f * (row[ao0 + k + 1] - row[ao0 + k])
+    rho += math.exp(min(p[15] + shape, 0.0))
+    if below < 0.0:
+        rho *= math.exp(-below * (_M_MEAN_BASE * AMU * G0) / (K_B * t_b))
+    return rho
+
+
+@njit(cache=True, error_model="numpy", fastmath={"reassoc", "contract"})
+def msis_density(
+    x: float, y: float, z: float, t: float, t0: float, dt: float, rows: NDArray[np.float64], col0: int
+) -> float:
+    """Density [kg/m^3] at ECI position (x, y, z) [m], time `t` [s], from coefficient rows every `dt` s from `t0`.
+
+    `rows[:, col0:col0 + ROW_LENGTH]` hold `NRLMSISTable.coefficient_rows`
+    (right-ascension frame); linear interpolation in time, clamped at the ends.
+    """
+    u = (t - t0) / dt
+    k = min(max(math.floor(u), 0), rows.shape[0] - 2)
+    w = min(max(u - k, 0.0), 1.0)
+    s, c, h, rxy = geodetic_kernel(x, y, z)
+    if rxy > 0.0:
+        ca, sa = x / rxy, y / rxy
+    else:
+        ca, sa = 1.0, 0.0
+    basis = carray(_stack_pointer(N_SPATIAL), (N_SPATIAL,))  # type: ignore[call-arg]  # stack scratch, no allocation
+    p = carray(_stack_pointer(N_OUT), (N_OUT,))  # type: ignore[call-arg]
+    spatial_into(s, c, ca, sa, basis)
+    a = rows[k]
+    _parameters(basis, a, rows[k + 1], col0, w, p)
+    return profile_density(h, s * s, p, a, col0 + N_COEF)
+
+
+@njit(cache=True)
+def _density_points(
+    r: NDArray[np.float64], rows: NDArray[np.float64], index: NDArray[np.int64], out: NDArray[np.float64]
+) -> None:
+    for n in range(r.shape[0]):
+        k = index[n]
+        out[n] = msis_density(r[n, 0], r[n, 1], r[n, 2], 0.0, 0.0, 1.0, rows[k : k + 2], 0)
+
+
+# --- the temporal basis and the table -------------------------------------------------------------------------
+def temporal_basis(doy: Any, ut_h: Any, f107: Any, f107a: Any, ap: Any) -> NDArray[np.float64]:
+    """The 156 temporal functions, shape (..., 156), of the day of year (0 at 1 January 00:00 UTC) [days],
+    UT [h], F10.7 and its 81-day mean [sfu] and daily Ap [-] (already clamped to the fitted domain)."""
+    d = 2.0 * np.pi * np.asarray(doy, dtype=np.float64) / 365.25
+    u = 2.0 * np.pi * np.asarray(ut_h, dtype=np.float64) / 24.0
+    f, fa, a = (np.asarray(v, dtype=np.float64) for v in (f107, f107a, ap))
+    one = np.ones(np.broadcast(d, u, f, fa, a).shape)
+    d, u, f, fa, a = (np.broadcast_to(v, one.shape) for v in (d, u, f, fa, a))
+    df, dfa = (f - fa) / 100.0, (fa - 150.0) / 100.0
+    solar = [one, df, df * df, dfa, dfa * dfa, df * dfa]
+    season = [one, np.cos(d), np.sin(d), np.cos(2 * d), np.sin(2 * d)]
+    ut = [np.cos(u), np.sin(u), np.cos(2 * u), np.sin(2 * u)]
+    geomagnetic = [a / 100.0, np.exp(-0.02 * a) - 1.0, np.exp(-0.1 * a) - 1.0]
+    q = [x * y for x in solar for y in season]
+    q += [x * y * z for x in (one, df, dfa) for y in season[:3] for z in ut]
+    q += [g * x * y * z for g in geomagnetic for x in (one, dfa) for y in season[:3] for z in [one, *ut]]
+    return np.stack(q, axis=-1)
+
+
+def _day_of_year(t: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """(days since 1 January 00:00 UTC of the year, UT [h]) of times `t` [s since J2000]."""
+    midnight = np.floor((t + 43200.0) / DAY) * DAY - 43200.0  # J2000 is at noon
+    ut = (t - midnight) / 3600.0
+    jan1 = np.empty_like(t)
+    cache: dict[int, float] = {}
+    for i, m in enumerate(midnight):
+        year = to_datetime(m).year
+        if year not in cache:
+            cache[year] = (datetime(year, 1, 1, tzinfo=timezone.utc) - J2000).total_seconds()
+        jan1[i] = cache[year]
+    return (t - jan1) / DAY, ut
+
+
+def _fixed_index(name: str, value: Any, low: float, high: float) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float | np.integer | np.floating):
+        raise ValueError(f"{name}: must be a number in [{low:g}, {high:g}] (got {value!r})")
+    v = float(value)
+    if not low <= v <= high:
+        raise ValueError(
+            f"{name}: must be in [{low:g}, {high:g}], the range the NRLMSIS table is fitted on (got {v!r})"
+        )
+    return v
+
+
+@functools.cache
+def _load() -> dict[str, Any]:
+    with np.load(DATA_FILE) as d:
+        out = {k: np.asarray(d[k]) for k in d.files}
+    w = np.ascontiguousarray(out["W"], dtype=np.float64)
+    if w.shape != (N_SPATIAL, N_TEMPORAL, N_OUT):
+        raise RuntimeError(f"{DATA_FILE}: coefficients of shape {w.shape}, expected {(N_SPATIAL, N_TEMPORAL, N_OUT)}")
+    out["W"] = w
+    out["W_by_time"] = np.ascontiguousarray(w.transpose(1, 2, 0).reshape(N_TEMPORAL, N_COEF))  # [q, i * 44 + j]
+    return out
+
+
+def _pair_rotation() -> tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.float64]]:
+    """Indices of the (cos, sin) pairs among the spatial functions and their order m."""
+    cos_idx, sin_idx, orders = [], [], []
+    j = 0
+    for m in range(4):
+        for _n in range(m, 8):
+            if m == 0:
+                j += 1
+            else:
+                cos_idx.append(j)
+                sin_idx.append(j + 1)
+                orders.append(m)
+                j += 2
+    return np.array(cos_idx), np.array(sin_idx), np.array(orders, dtype=np.float64)
+
+
+_COS, _SIN, _ORDER = _pair_rotation()
+
+
+@dataclass(frozen=True)
+class NRLMSISTable:
+    """Thermospheric density of NRLMSIS 2.1 from a fitted table, driven by the space-weather history or fixed indices.
+
+    `f107`, `f107a`, `ap`: fixed F10.7 (of the previous day, as NRLMSIS takes
+    it) and its 81-day mean [sfu], daily Ap [-]; any left None follows the
+    history (`space_weather`), interpolated linearly in time between the
+    days' noons. `scale` multiplies the density (1: the model). Use it as
+    `ForceModel(atmosphere=NRLMSISTable(), epoch=...)` or directly with
+    `density_at`.
+    """
+
+    f107: float | None = None
+    f107a: float | None = None
+    ap: float | None = None
+    scale: float = 1.0
+
+    _fixed: tuple[float | None, float | None, float | None] = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        fixed = (
+            None if self.f107 is None else _fixed_index("f107", self.f107, F107_MIN, F107_MAX),
+            None if self.f107a is None else _fixed_index("f107a", self.f107a, F107_MIN, F107_MAX),
+            None if self.ap is None else _fixed_index("ap", self.ap, 0.0, AP_MAX),
+        )
+        s = self.scale
+        if isinstance(s, bool) or not isinstance(s, int | float | np.integer | np.floating) or not 0.0 < float(s) < 1e3:
+            raise ValueError(f"scale: must be a number in (0, 1000) (got {s!r})")
+        object.__setattr__(self, "_fixed", fixed)
+
+    def indices(self, t: Any) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+        """(F10.7 of the previous day, F10.7a, Ap) at times `t` [s since J2000], clamped to the fitted domain.
+
+        History values are interpolated linearly between the noons of the days
+        (the previous day's for F10.7), held beyond the first and last; ValueError
+        for a time outside the history's days.
+        """
+        ts = np.atleast_1d(np.asarray(t, dtype=np.float64))
+        out = []
+        if None in self._fixed:
+            hist = history()
+            x = (ts - hist.first_day_s) / DAY - 0.5  # fractional day index, 0 at the first day's noon
+            hist.day_index(float(ts.min()), "when")  # ValueError naming the covered days
+            hist.day_index(float(ts.max()), "when")  # (values are held beyond the first and last noons)
+            days = np.arange(hist.f107.size, dtype=np.float64)
+        for fixed, series, shift in zip(self._fixed, ("f107", "f107a", "ap"), (1.0, 0.0, 0.0), strict=True):
+            if fixed is not None:
+                out.append(np.full(ts.shape, fixed))
+            else:
+                out.append(np.interp(x - shift, days, getattr(hist, series)))
+        f, fa, ap = out
+        fa = np.clip(fa, F107_MIN, F107_MAX)
+        f = np.clip(np.clip(f, F107_MIN, F107_MAX), fa - DF_MAX, fa + DF_MAX)
+        return f, fa, np.clip(ap, 0.0, AP_MAX)
+
+    def coefficient_rows(self, t: Any, f107: Any = None, f107a: Any = None, ap: Any = None) -> NDArray[np.float64]:
+        """Rows (n, ROW_LENGTH) for `msis_density` at times `t` [s since J2000]: the coefficients of the spatial
+        functions in right ascension (the Sun's local-time rotation folded in; parameter i of function j at
+        column i * 44 + j), then the anomalous-O shape.
+        Indices from `indices` unless given (arrays broadcast to t, clamped to the fitted domain). `scale` is
+        not in the rows: the kernels multiply by it."""
+        ts = np.atleast_1d(np.asarray(t, dtype=np.float64))
+        f, fa, a = self.indices(ts) if f107 is None and f107a is None and ap is None else (f107, f107a, ap)
+        fa = np.clip(np.broadcast_to(np.asarray(fa, dtype=np.float64), ts.shape), F107_MIN, F107_MAX)
+        f = np.clip(
+            np.clip(np.broadcast_to(np.asarray(f, dtype=np.float64), ts.shape), F107_MIN, F107_MAX),
+            fa - DF_MAX,
+            fa + DF_MAX,
+        )
+        a = np.clip(np.broadcast_to(np.asarray(a, dtype=np.float64), ts.shape), 0.0, AP_MAX)
+        doy, ut = _day_of_year(ts)
+        data = _load()
+        # parameter-major coefficients: coef[:, i, j] = sum_q Q_q W[j, q, i]
+        coef = (temporal_basis(doy, ut, f, fa, a) @ data["W_by_time"]).reshape(ts.size, N_OUT, N_SPATIAL)
+        # local solar time angle = right ascension - phi, phi = GMST - UT angle (slow: the mean Sun's RA + pi)
+        phi = np.array([gmst_kernel(float(x)) for x in ts]) - 2.0 * np.pi * ut / 24.0
+        mphi = _ORDER[None, None, :] * phi[:, None, None]
+        cm, sm = np.cos(mphi), np.sin(mphi)
+        a_c, b_s = coef[:, :, _COS].copy(), coef[:, :, _SIN].copy()
+        coef[:, :, _COS] = a_c * cm - b_s * sm
+        coef[:, :, _SIN] = a_c * sm + b_s * cm
+        rows = np.empty((ts.size, ROW_LENGTH))
+        rows[:, :N_COEF] = coef.reshape(ts.size, N_COEF)
+        rows[:, N_COEF:] = data["ao_shape"][None, :]
+        return rows
+
+    def density_at(self, when: Any, r_eci: Any, *, f107: Any = None, f107a: Any = None, ap: Any = None) -> Any:
+        """Density [kg/m^3] at ECI positions `r_eci` (..., 3) [m] at `when` (datetime, ISO string or seconds since
+        J2000; one time, or an array broadcast against the positions). Indices: those given here, else the
+        table's fixed ones, else the space-weather history."""
+        r = finite_array("r_eci", r_eci, last_dim=3)
+        shape = r.shape[:-1]
+        if isinstance(when, np.ndarray) and when.dtype.kind in "fi":  # seconds since J2000
+            ts = np.broadcast_to(finite_array("when", when), shape).reshape(-1)
+        else:
+            ts = np.full(int(np.prod(shape)), seconds_since_j2000(when))
+        given = [
+            None if v is None else _fixed_index(name, v, lo, hi)
+            for name, v, lo, hi in (
+                ("f107", f107, F107_MIN, F107_MAX),
+                ("f107a", f107a, F107_MIN, F107_MAX),
+                ("ap", ap, 0.0, AP_MAX),
+            )
+        ]
+        uniq, inverse = np.unique(ts, return_inverse=True)
+        base = self.indices(uniq) if None in given else (None, None, None)
+        idx = [np.full(uniq.shape, g) if g is not None else b for g, b in zip(given, base, strict=True)]
+        rows = self.coefficient_rows(uniq, *idx)
+        rows = np.concatenate([rows, rows[-1:]])  # msis_density reads row k and k + 1
+        flat = np.ascontiguousarray(r.reshape(-1, 3))
+        out = np.empty(flat.shape[0])
+        _density_points(flat, rows, inverse.astype(np.int64).reshape(-1), out)
+        out = out.reshape(shape) * float(self.scale)
+        return out[()] if out.ndim == 0 else out
+
+
+__all__ = [
+    "DATA_FILE",
+    "ROW_LENGTH",
+    "NRLMSISTable",
+    "geopotential",
+    "msis_density",
+    "profile_density",
+    "spatial_into",
+    "spatial_values",
+    "temporal_basis",
+]
