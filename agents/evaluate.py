@@ -3,19 +3,26 @@
     python agents/evaluate.py --policy deadband --policy feedback --policy agents/pretrained --out eval/
 
 `--policy` is repeatable: `noop`, `deadband`, `feedback`, a training run folder
-(model.zip + vecnormalize.pkl) or a model.zip (with vecnormalize.pkl beside
-it). Episode k of every policy starts from the scenario of seed `--seed` + k
-(solar activity, sma offset, phase, eccentricity: the env's own draws), so
-all policies face the same orbits. Writes DIR/metrics.json, DIR/metrics.md
-(the table) and DIR/<policy>.png (tracked error against the band, thrust
-profile, cumulative delta-v against drag delta-v). Trained models run with
-their normalisation statistics frozen. Inputs are checked before anything is
-written; a bad one exits with status 2 and leaves --out untouched.
+(its model.zip), or a model file: model.zip, best_model.zip, a checkpoint
+(checkpoints/ppo_<n>_steps.zip) or an rl_zoo3 run's model. Each model runs
+with its own normalisation statistics, frozen (agents/runs.py pairs them:
+vecnormalize.pkl, best_vecnormalize.pkl, the checkpoint's own file).
+
+Each trained policy is evaluated in the env it was trained for (the env
+kwargs in its run's config.yml); the controllers in that env too when all
+trained policies agree. `--env-kwargs` overrides the env of every policy, and
+the output says which trained policy it changes. Episode k of every policy
+starts from the scenario of seed `--seed` + k (solar activity, sma offset,
+phase, eccentricity: the env's own draws), so policies in the same env face
+the same orbits. Writes DIR/metrics.json, DIR/metrics.md (the table) and
+DIR/<policy>.png (tracked error against the band, thrust profile,
+cumulative delta-v against drag delta-v), replacing the files of an earlier
+evaluation in DIR. Inputs are checked before anything runs; a bad one exits
+with status 2, one line, and leaves --out untouched.
 """
 
 from __future__ import annotations
 
-import argparse
 import json
 import math
 import os
@@ -27,13 +34,12 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from runs import MODEL, Parser, UserError, check_env_kwargs, env_kwargs_arg, positive, run_config, stats_for
 
 from orbit_gym.controllers import CONTROLLERS
 from orbit_gym.envs import OrbitKeepVectorEnv
 
-
-class InputError(Exception):
-    """A bad --policy (or other input): reported without a traceback, exit status 2."""
+InputError = UserError
 
 
 @dataclass
@@ -41,6 +47,7 @@ class Policy:
     name: str
     predictor: Any
     normalizer: Any = None  # a frozen VecNormalize for trained models
+    env_kwargs: dict[str, Any] | None = None  # the env it was trained for (None: a controller)
 
     def act(self, obs: np.ndarray) -> np.ndarray:
         if self.normalizer is not None:
@@ -49,23 +56,32 @@ class Policy:
         return np.asarray(action, dtype=np.float32)
 
 
-def load_policy(spec: str, n_envs: int, env_kwargs: dict[str, Any]) -> Policy:
-    """A controller by name, or a trained PPO model from a run folder or a model.zip."""
+def load_policy(spec: str, n_envs: int, override: dict[str, Any] | None, notes: list[str]) -> Policy:
+    """A controller by name, or a trained PPO model (run folder or model file) with its own statistics."""
     if spec in CONTROLLERS:
         return Policy(spec, CONTROLLERS[spec]())
     path = Path(spec)
     if path.is_dir():
-        model_file, folder = path / "model.zip", path
+        model_file = path / MODEL
     elif path.suffix == ".zip" or path.exists():
-        model_file, folder = path, path.parent
+        model_file = path
     else:
         names = ", ".join(CONTROLLERS)
-        raise InputError(f"--policy {spec!r}: not a controller ({names}), a run folder or a model.zip")
+        raise InputError(f"--policy {spec!r}: not a controller ({names}), a run folder or a model .zip")
     if not model_file.is_file():
         raise InputError(f"--policy {spec!r}: model file {model_file} not found")
-    stats = folder / "vecnormalize.pkl"
+    stats = stats_for(model_file)
     if not stats.is_file():
         raise InputError(f"--policy {spec!r}: {stats} not found (a trained model needs its normalisation statistics)")
+    if stats.name == "vecnormalize.pkl" and model_file.name == "best_model.zip":
+        notes.append(f"{spec}: rl_zoo3 keeps only the final statistics; {model_file} runs with {stats}")
+    config = run_config(model_file)
+    trained = {} if config is None else dict(config["env_kwargs"])
+    if config is None:
+        notes.append(f"{spec}: no config.yml beside it; assuming it was trained in the default env")
+    env_kwargs = trained if override is None else override
+    if override is not None and override != trained:
+        notes.append(f"{spec}: trained with env kwargs {trained}, evaluated with {override} (--env-kwargs)")
     from stable_baselines3 import PPO
     from stable_baselines3.common.vec_env import VecNormalize
 
@@ -79,10 +95,12 @@ def load_policy(spec: str, n_envs: int, env_kwargs: dict[str, Any]) -> Policy:
         normalizer = VecNormalize.load(str(stats), OrbitKeepSB3VecEnv(n_envs, **env_kwargs))
     except Exception as exc:
         raise InputError(f"--policy {spec!r}: cannot load {stats}: {exc}") from None
+    if normalizer.obs_rms.mean.shape != model.observation_space.shape:
+        raise InputError(f"--policy {spec!r}: {stats} holds statistics of another observation space")
     normalizer.training = False
     normalizer.norm_reward = False
-    name = folder.name if path.is_dir() or model_file.name == "model.zip" else model_file.stem
-    return Policy(name, model, normalizer)
+    name = path.name if path.is_dir() else (model_file.parent.name if model_file.name == MODEL else model_file.stem)
+    return Policy(name, model, normalizer, env_kwargs)
 
 
 def run_episodes(policy: Policy, episodes: int, seed: int, env_kwargs: dict[str, Any]) -> dict[str, Any]:
@@ -94,7 +112,7 @@ def run_episodes(policy: Policy, episodes: int, seed: int, env_kwargs: dict[str,
     alive = np.ones(episodes, dtype=bool)
     returns = np.zeros(episodes)
     errors = np.full((steps, episodes), np.nan)
-    thrust = np.zeros((steps, episodes, 3))
+    thrust = np.full((steps, episodes, 3), np.nan)
     dv = np.full((steps, episodes), np.nan)
     drag_dv = np.full((steps, episodes), np.nan)
     propellant0 = info["propellant_kg"].copy()
@@ -105,7 +123,7 @@ def run_episodes(policy: Policy, episodes: int, seed: int, env_kwargs: dict[str,
         obs, rewards, terminated, truncated, info = env.step(policy.act(obs))
         returns += np.where(alive, rewards, 0.0)
         errors[t] = np.where(alive, info["sma_error_m"], np.nan)
-        thrust[t] = np.where(alive[:, None], obs[:, 7:10], 0.0)
+        thrust[t] = np.where(alive[:, None], obs[:, 7:10], np.nan)  # an ended episode's line stops
         dv[t] = np.where(alive, info["delta_v_mps"], np.nan)
         drag_dv[t] = np.where(alive, info["drag_delta_v_mps"], np.nan)
         propellant = np.where(alive, info["propellant_kg"], propellant)
@@ -151,7 +169,8 @@ def run_episodes(policy: Policy, episodes: int, seed: int, env_kwargs: dict[str,
         "drag_dv": drag_dv[:ran],
         "dt": env.config.decision_interval_s,
     }
-    return {"summary": summary, "episodes": per_episode, "series": series, "band_m": env.config.band_m}
+    box = env.config.box_multiple * env.config.band_m
+    return {"summary": summary, "episodes": per_episode, "series": series, "band_m": env.config.band_m, "box_m": box}
 
 
 def markdown_table(results: dict[str, dict[str, Any]], episodes: int, seed: int) -> str:
@@ -184,69 +203,117 @@ def plot(name: str, result: dict[str, Any], path: Path) -> None:
     FigureCanvasAgg(fig)
     ax_err, ax_thrust, ax_dv = fig.subplots(1, 3)
     ax_err.axhspan(-band, band, color="tab:green", alpha=0.15, label="band")
+    for y, label in ((-result["box_m"], "termination"), (result["box_m"], None)):
+        ax_err.axhline(y, color="tab:red", lw=0.8, ls="--", label=label)
     ax_err.plot(days, series["errors"], lw=0.6)
     ax_err.set(title=f"{name}: tracked sma error [m]", xlabel="time [days]")
+    ax_err.legend(fontsize=8, loc="lower left")
     ax_thrust.plot(days, series["thrust"][:, 0, 1], lw=0.6, label="along-track")
     ax_thrust.plot(days, np.linalg.norm(series["thrust"][:, 0], axis=1), lw=0.6, ls="--", label="|thrust|")
     ax_thrust.set(title="thrust, episode 0 [fraction of max]", xlabel="time [days]")
     ax_thrust.legend(fontsize=8)
-    ax_dv.plot(days, np.nanmean(series["dv"], axis=1), label="thrust Δv (mean)")
-    ax_dv.plot(days, np.nanmean(series["drag_dv"], axis=1), ls="--", label="drag Δv (mean)")
+    # an ended episode keeps its final delta-v in the mean (averaging only the survivors would make it fall)
+    ax_dv.plot(days, np.mean(_held(series["dv"]), axis=1), label="thrust Δv (mean)")
+    ax_dv.plot(days, np.mean(_held(series["drag_dv"]), axis=1), ls="--", label="drag Δv (mean)")
+    ended = int(np.isnan(series["dv"][-1]).sum())
     ax_dv.set(title="cumulative Δv [m/s]", xlabel="time [days]")
-    ax_dv.legend(fontsize=8)
+    ax_dv.legend(fontsize=8, title=f"{ended} ended: held at their last value" if ended else None, title_fontsize=7)
     fig.tight_layout()
     fig.savefig(path)
 
 
-def parse_args(argv: list[str] | None) -> argparse.Namespace:
-    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+def _held(x: np.ndarray) -> np.ndarray:
+    """Columns of a (time, episode) series carried forward past their last value (NaN after an episode ended)."""
+    out = x.copy()
+    for t in range(1, out.shape[0]):
+        gap = np.isnan(out[t])
+        out[t, gap] = out[t - 1, gap]
+    return np.nan_to_num(out)
+
+
+def parse_args(argv: list[str] | None) -> Any:
+    p = Parser(__doc__)
     p.add_argument("--policy", action="append", required=True, help="noop | deadband | feedback | RUN_DIR | MODEL.zip")
-    p.add_argument("--episodes", type=int, default=20)
+    p.add_argument("--episodes", type=positive, default=20)
     p.add_argument("--seed", type=int, default=1000, help="episode k uses seed + k")
     p.add_argument("--out", type=Path, default=Path("eval"))
-    p.add_argument("--env-kwargs", type=json.loads, default={}, help="JSON scenario kwargs")
+    p.add_argument("--env-kwargs", type=env_kwargs_arg, default=None, help="JSON: the env of every policy")
     return p.parse_args(argv)
 
 
 def main(argv: list[str] | None = None) -> int:
     args = parse_args(argv)
+    notes: list[str] = []
     try:
-        if args.episodes < 1:
-            raise InputError(f"--episodes: must be >= 1 (got {args.episodes})")
-        policies = [load_policy(spec, args.episodes, args.env_kwargs) for spec in args.policy]
+        if args.out.exists() and not args.out.is_dir():
+            raise InputError(f"--out: {args.out} is a file, not a folder")
+        if args.env_kwargs is not None:
+            check_env_kwargs(args.env_kwargs)
+        policies = [load_policy(spec, args.episodes, args.env_kwargs, notes) for spec in args.policy]
         names = [p.name for p in policies]
         if len(set(names)) != len(names):
             raise InputError(f"--policy: two policies share a name ({names}); rename a run folder")
     except InputError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
+    trained = [p.env_kwargs for p in policies if p.env_kwargs is not None]
+    shared = args.env_kwargs if args.env_kwargs is not None else (trained[0] if trained else {})
+    if args.env_kwargs is None and any(k != trained[0] for k in trained):
+        shared = {}
+        notes.append("the trained policies come from different envs: controllers run in the default env")
+    for p in policies:
+        if p.env_kwargs is None:
+            p.env_kwargs = shared
+    for note in notes:
+        print(f"note: {note}")
     import torch
 
     torch.set_num_threads(1)
-    results = {p.name: run_episodes(p, args.episodes, args.seed, args.env_kwargs) for p in policies}
+    results = {p.name: run_episodes(p, args.episodes, args.seed, p.env_kwargs or {}) for p in policies}
+    envs = {p.name: p.env_kwargs or {} for p in policies}
     report = {
         "episodes": args.episodes,
         "seed": args.seed,
         "env_kwargs": args.env_kwargs,
         "policies": {
-            n: {"spec": s, **r["summary"], "per_episode": r["episodes"]}
-            for (n, r), s in zip(results.items(), args.policy, strict=True)
+            p.name: {"spec": s, "env_kwargs": envs[p.name], **results[p.name]["summary"],
+                     "per_episode": results[p.name]["episodes"]}
+            for p, s in zip(policies, args.policy, strict=True)
         },
-    }
+        "files": ["metrics.json", "metrics.md", *[f"{n}.png" for n in results]],
+    }  # fmt: skip
+    table = markdown_table(results, args.episodes, args.seed)
+    if len({json.dumps(e, sort_keys=True) for e in envs.values()}) > 1:
+        table += "\nEnvs differ between policies (env kwargs):\n\n" + "".join(
+            f"- {n}: {json.dumps(e, sort_keys=True)}\n" for n, e in envs.items()
+        )
+    elif any(envs.values()):
+        table += f"\nEnv kwargs of every policy: {json.dumps(next(iter(envs.values())), sort_keys=True)}\n"
     args.out.parent.mkdir(parents=True, exist_ok=True)
     staging = Path(tempfile.mkdtemp(prefix=".eval-", dir=args.out.parent))
     try:
         (staging / "metrics.json").write_text(json.dumps(report, indent=2))
-        (staging / "metrics.md").write_text(markdown_table(results, args.episodes, args.seed))
+        (staging / "metrics.md").write_text(table)
         for name, r in results.items():
             plot(name, r, staging / f"{name}.png")
         args.out.mkdir(exist_ok=True)
+        for stale in _previous_files(args.out):  # an earlier evaluation's pictures must not pass for this one's
+            (args.out / stale).unlink(missing_ok=True)
         for f in staging.iterdir():
             os.replace(f, args.out / f.name)
     finally:
         shutil.rmtree(staging, ignore_errors=True)
     print((args.out / "metrics.md").read_text())
     return 0
+
+
+def _previous_files(out: Path) -> list[str]:
+    """The files an earlier evaluation wrote into `out` (listed in its metrics.json)."""
+    try:
+        files = json.loads((out / "metrics.json").read_text()).get("files", [])
+    except (OSError, ValueError, AttributeError):
+        return []
+    return [f for f in files if isinstance(f, str) and "/" not in f and not f.startswith(".")]
 
 
 if __name__ == "__main__":

@@ -4,22 +4,45 @@
 
 Hyperparameters come from agents/hyperparams/ppo.yml (keyed by env id, in
 rl-baselines3-zoo's format) and can be overridden on the command line. The
-run folder holds what reproduces and reloads the run: model.zip,
-vecnormalize.pkl, config.yml, command.txt, evaluations.npz (EvalCallback),
-best_model.zip, checkpoints/ and TensorBoard logs (tb/). Ctrl-C saves
-model.zip and vecnormalize.pkl; `--resume` continues a run folder.
+run folder holds what reproduces and reloads the run (agents/runs.py):
+config.yml (with the run settings), model.zip + vecnormalize.pkl,
+best_model.zip + best_vecnormalize.pkl, evaluations.npz, checkpoints/ (each
+with its own statistics), command.txt and TensorBoard logs (tb/).
+
+Evaluation and checkpoint intervals default to a tenth and a fifth of the
+budget (at most 100k and 200k steps), so a short run still writes them.
+Ctrl-C or SIGTERM saves model.zip and vecnormalize.pkl; `--resume`
+continues a run folder (from its newest checkpoint if the run was killed),
+taking --total-timesteps, --eval-freq, --eval-episodes and
+--checkpoint-freq from the command line when given. Bad input exits with
+status 2, one line, and writes nothing.
 """
 
 from __future__ import annotations
 
-import argparse
-import json
 import shlex
+import signal
 import sys
 from pathlib import Path
+from types import FrameType
 from typing import Any
 
 import yaml
+from runs import (
+    BEST_STATS,
+    CHECKPOINTS,
+    CONFIG,
+    MODEL,
+    PREFIX,
+    STATS,
+    Parser,
+    UserError,
+    check_env_kwargs,
+    env_kwargs_arg,
+    holds_a_run,
+    newest_checkpoint,
+    positive,
+)
 
 ENV_ID = "OrbitKeep-v0"
 HYPERPARAMS = Path(__file__).resolve().parent / "hyperparams" / "ppo.yml"
@@ -36,76 +59,156 @@ PPO_KEYS = (
     "max_grad_norm",
     "policy_kwargs",
 )
+RUN_SETTINGS = ("eval_freq", "eval_episodes", "checkpoint_freq")
+"""stored in config.yml["run"]; a resumed run keeps them unless given again"""
 
 
 def load_hyperparams(path: Path, env_id: str = ENV_ID) -> dict[str, Any]:
-    with open(path) as f:
-        table = yaml.safe_load(f)
+    try:
+        table = yaml.safe_load(path.read_text())
+    except (OSError, yaml.YAMLError) as exc:
+        raise UserError(f"--hyperparams: cannot read {path} ({exc})") from None
     if not isinstance(table, dict) or env_id not in table:
-        raise SystemExit(f"error: {path} has no entry for {env_id!r}")
+        raise UserError(f"--hyperparams: {path} has no entry for {env_id!r}")
     return dict(table[env_id])
 
 
-def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
-    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+def parse_args(argv: list[str] | None = None) -> Any:
+    p = Parser(__doc__)
     p.add_argument("--out", type=Path, default=Path("runs/ppo"), help="run folder (created)")
-    p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--total-timesteps", type=int, help="override n_timesteps")
-    p.add_argument("--n-envs", type=int, help="override n_envs")
-    p.add_argument("--env-kwargs", type=json.loads, default={}, help="JSON, e.g. '{\"band_m\": 300}'")
+    p.add_argument("--seed", type=int, default=None, help="seed of a new run (default 0)")
+    p.add_argument("--total-timesteps", type=positive, help="override n_timesteps (also when resuming)")
+    p.add_argument("--n-envs", type=positive, help="override n_envs (a new run only)")
+    p.add_argument("--env-kwargs", type=env_kwargs_arg, default=None, help="JSON, e.g. '{\"band_m\": 300}'")
     p.add_argument("--hyperparams", type=Path, default=HYPERPARAMS)
-    p.add_argument("--eval-freq", type=int, default=100_000, help="timesteps between evaluations")
-    p.add_argument("--eval-episodes", type=int, default=8)
-    p.add_argument("--checkpoint-freq", type=int, default=200_000, help="timesteps between checkpoints")
-    p.add_argument("--torch-threads", type=int, default=1, help="1 is fastest for small MLPs on 2 cores")
+    p.add_argument("--eval-freq", type=positive, help="timesteps between evaluations (default: budget / 10, <= 100k)")
+    p.add_argument("--eval-episodes", type=positive, help="episodes per evaluation (default 8)")
+    p.add_argument("--checkpoint-freq", type=positive, help="timesteps between checkpoints (default: budget / 5)")
+    p.add_argument("--torch-threads", type=positive, default=1, help="1 is fastest for small MLPs on 2 cores")
     p.add_argument("--resume", action="store_true", help="continue the run in --out")
     p.add_argument("--no-progress-bar", action="store_true")
     return p.parse_args(argv)
 
 
+def plan(args: Any) -> tuple[dict[str, Any], Path | None, Path | None, list[str]]:
+    """(config, model to resume or None, its statistics or None, notes). Checks every input; writes nothing."""
+    out: Path = args.out
+    notes: list[str] = []
+    if out.exists() and not out.is_dir():
+        raise UserError(f"--out: {out} is a file, not a run folder")
+    if args.resume:
+        if not (out / CONFIG).is_file():
+            raise UserError(f"--resume: {out / CONFIG} not found (not a run folder)")
+        config = yaml.safe_load((out / CONFIG).read_text())
+        hp = config["hyperparams"]
+        for flag, given, stored in (
+            ("--n-envs", args.n_envs, hp["n_envs"]),
+            ("--env-kwargs", args.env_kwargs, config["env_kwargs"]),
+            ("--seed", args.seed, config["seed"]),
+        ):
+            if given is not None and given != stored:
+                raise UserError(f"{flag}: a resumed run keeps its {stored!r} (got {given!r}); start a new run instead")
+        model, stats = out / MODEL, out / STATS
+        if not model.is_file():
+            newest = newest_checkpoint(out)
+            if newest is None:
+                raise UserError(f"--resume: {out} holds no {MODEL} and no checkpoint with its statistics")
+            model, stats = newest
+            notes.append(f"{out / MODEL} not found (the run was stopped without saving): resuming from {model}")
+        if hp.get("normalize", False) and not stats.is_file():
+            raise UserError(
+                f"--resume: {stats} not found; the model needs its normalisation statistics "
+                f"(a checkpoint in {out / CHECKPOINTS} has its own)"
+            )
+        source: tuple[Path | None, Path | None] = (model, stats if hp.get("normalize", False) else None)
+    else:
+        existing = holds_a_run(out)
+        if existing:
+            raise UserError(f"--out: {out} already holds a run ({', '.join(existing)}); pass --resume or another --out")
+        hp = load_hyperparams(args.hyperparams)
+        if args.n_envs is not None:
+            hp["n_envs"] = args.n_envs
+        env_kwargs = {} if args.env_kwargs is None else args.env_kwargs
+        check_env_kwargs(env_kwargs)
+        config = {"env_id": ENV_ID, "seed": 0 if args.seed is None else args.seed, "env_kwargs": env_kwargs}
+        config["hyperparams"] = hp
+        config["run"] = {}
+        source = (None, None)
+    if args.total_timesteps is not None:
+        hp["n_timesteps"] = args.total_timesteps
+    rollout = int(hp["n_steps"]) * int(hp["n_envs"])
+    total = int(hp["n_timesteps"])
+    if total % rollout:
+        total = -(-total // rollout) * rollout
+        notes.append(f"n_timesteps rounded up to {total:,} (whole rollouts of n_steps x n_envs = {rollout:,})")
+        hp["n_timesteps"] = total
+    run = dict(config.get("run") or {})
+    for name in RUN_SETTINGS:
+        given = getattr(args, name)
+        if given is not None:
+            run[name] = given
+    run.setdefault("eval_freq", min(100_000, max(rollout, total // 10)))
+    run.setdefault("checkpoint_freq", min(200_000, max(rollout, total // 5)))
+    run.setdefault("eval_episodes", 8)
+    for name, what in (("eval_freq", "no evaluation"), ("checkpoint_freq", "no checkpoint")):
+        if run[name] > total:
+            notes.append(f"warning: {name} {run[name]:,} > n_timesteps {total:,}: {what} will be written")
+    config["run"] = run
+    return config, source[0], source[1], notes
+
+
+class _Terminated(KeyboardInterrupt):
+    """SIGTERM, handled like Ctrl-C."""
+
+
+def _on_sigterm(signum: int, frame: FrameType | None) -> None:
+    raise _Terminated
+
+
 def main(argv: list[str] | None = None) -> int:
     args = parse_args(argv)
+    try:
+        config, source, source_stats, notes = plan(args)
+    except UserError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    for note in notes:
+        print(note, file=sys.stderr)
+
     import torch
     from stable_baselines3 import PPO
-    from stable_baselines3.common.callbacks import CallbackList, CheckpointCallback, EvalCallback
+    from stable_baselines3.common.callbacks import BaseCallback, CallbackList, CheckpointCallback, EvalCallback
     from stable_baselines3.common.vec_env import VecNormalize
 
     from orbit_gym.sb3 import make_sb3_vec_env
 
+    class SaveBestStats(BaseCallback):
+        """With each new best model, the statistics of that moment (best_vecnormalize.pkl)."""
+
+        def _on_step(self) -> bool:
+            stats = self.model.get_vec_normalize_env()
+            if stats is not None:
+                stats.save(str(out / BEST_STATS))
+            return True
+
     torch.set_num_threads(args.torch_threads)
     out: Path = args.out
-    if args.resume:
-        if not (out / "config.yml").is_file():
-            raise SystemExit(f"error: --resume: {out / 'config.yml'} not found (not a run folder)")
-        config = yaml.safe_load((out / "config.yml").read_text())
-    else:
-        if (out / "model.zip").exists():
-            raise SystemExit(f"error: {out} already holds a run; pass --resume or another --out")
-        hp = load_hyperparams(args.hyperparams)
-        if args.total_timesteps is not None:
-            hp["n_timesteps"] = args.total_timesteps
-        if args.n_envs is not None:
-            hp["n_envs"] = args.n_envs
-        config = {"env_id": ENV_ID, "seed": args.seed, "env_kwargs": args.env_kwargs, "hyperparams": hp}
-    hp = config["hyperparams"]
-    env_kwargs = config["env_kwargs"]
-    seed = int(config["seed"])
-    out.mkdir(parents=True, exist_ok=True)
-
-    train_env = make_sb3_vec_env(int(hp["n_envs"]), seed=seed, **env_kwargs)
-    eval_env = make_sb3_vec_env(min(args.eval_episodes, 8), seed=seed + 10_000, **env_kwargs)
+    hp, run, env_kwargs, seed = config["hyperparams"], config["run"], config["env_kwargs"], int(config["seed"])
+    n_envs = int(hp["n_envs"])
+    train_env = make_sb3_vec_env(n_envs, seed=seed, **env_kwargs)
+    eval_env = make_sb3_vec_env(min(run["eval_episodes"], 8), seed=seed + 10_000, **env_kwargs)
     if hp.get("normalize", False):
-        if args.resume and (out / "vecnormalize.pkl").is_file():
-            train_env = VecNormalize.load(str(out / "vecnormalize.pkl"), train_env)
+        if source_stats is not None:
+            train_env = VecNormalize.load(str(source_stats), train_env)
         else:
             train_env = VecNormalize(train_env, gamma=float(hp["gamma"]))
         eval_env = VecNormalize(eval_env, training=False, norm_reward=False)
 
-    if args.resume:
-        model = PPO.load(str(out / "model.zip"), env=train_env, device="cpu", tensorboard_log=str(out / "tb"))
+    out.mkdir(parents=True, exist_ok=True)
+    (out / CONFIG).write_text(yaml.safe_dump(config, sort_keys=False))
+    if source is not None:
+        model = PPO.load(str(source), env=train_env, device="cpu", tensorboard_log=str(out / "tb"))
     else:
-        (out / "config.yml").write_text(yaml.safe_dump(config, sort_keys=False))
-        ppo_kwargs = {k: hp[k] for k in PPO_KEYS if k in hp}
         model = PPO(
             hp.get("policy", "MlpPolicy"),
             train_env,
@@ -113,49 +216,53 @@ def main(argv: list[str] | None = None) -> int:
             device="cpu",
             tensorboard_log=str(out / "tb"),
             verbose=0,
-            **ppo_kwargs,
+            **{k: hp[k] for k in PPO_KEYS if k in hp},
         )
     with open(out / "command.txt", "a") as f:
         f.write(shlex.join([sys.executable, *sys.argv]) + "\n")
 
-    n_envs = int(hp["n_envs"])
     callbacks = CallbackList(
         [
             EvalCallback(
                 eval_env,
-                n_eval_episodes=args.eval_episodes,
-                eval_freq=max(1, args.eval_freq // n_envs),
+                n_eval_episodes=run["eval_episodes"],
+                eval_freq=max(1, run["eval_freq"] // n_envs),
                 best_model_save_path=str(out),
                 log_path=str(out),
                 deterministic=True,
                 verbose=0,
+                callback_on_new_best=SaveBestStats(),
             ),
             CheckpointCallback(
-                save_freq=max(1, args.checkpoint_freq // n_envs),
-                save_path=str(out / "checkpoints"),
-                name_prefix="ppo",
+                save_freq=max(1, run["checkpoint_freq"] // n_envs),
+                save_path=str(out / CHECKPOINTS),
+                name_prefix=PREFIX,
                 save_vecnormalize=True,
             ),
         ]
     )
-    remaining = int(hp["n_timesteps"]) - (model.num_timesteps if args.resume else 0)
+    remaining = int(hp["n_timesteps"]) - model.num_timesteps
+    previous = signal.signal(signal.SIGTERM, _on_sigterm)
     try:
         if remaining > 0:
             model.learn(
                 remaining,
                 callback=callbacks,
                 progress_bar=not args.no_progress_bar,
-                reset_num_timesteps=not args.resume,
+                reset_num_timesteps=source is None,
                 tb_log_name="ppo",
             )
         status = 0
-    except KeyboardInterrupt:
-        print(f"\ninterrupted at {model.num_timesteps} timesteps; saving to {out} (continue with --resume)")
-        status = 130
-    model.save(str(out / "model.zip"))
+    except KeyboardInterrupt as stop:
+        why = "terminated (SIGTERM)" if isinstance(stop, _Terminated) else "interrupted"
+        print(f"\n{why} at {model.num_timesteps} timesteps; saving to {out} (continue with --resume)")
+        status = 143 if isinstance(stop, _Terminated) else 130
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+    model.save(str(out / MODEL))
     if isinstance(train_env, VecNormalize):
-        train_env.save(str(out / "vecnormalize.pkl"))
-    print(f"saved {out / 'model.zip'} after {model.num_timesteps} timesteps")
+        train_env.save(str(out / STATS))
+    print(f"saved {out / MODEL} after {model.num_timesteps} timesteps")
     return status
 
 

@@ -57,9 +57,10 @@ class Renderer:
         days = history[:, H_TIME] / 86400.0
         self._draw_orbit(orbit, history[:, H_POS : H_POS + 3])
         error.axhspan(-self._band, self._band, color="tab:green", alpha=0.15, label="band")
-        for y in (-self._box, self._box):
-            error.axhline(y, color="tab:red", lw=0.8, ls="--")
-        error.plot(days, history[:, H_SMA], color="tab:blue", lw=1.2)
+        for y, label in ((-self._box, "termination"), (self._box, None)):
+            error.axhline(y, color="tab:red", lw=0.8, ls="--", label=label)
+        error.plot(days, history[:, H_SMA], color="tab:blue", lw=1.2, label="tracked error")
+        error.legend(loc="lower left", fontsize=7)
         error.set_ylim(-1.15 * self._box, 1.15 * self._box)
         error.set_xlabel("time [days]")
         error.set_title("tracked sma error [m]", fontsize=10)

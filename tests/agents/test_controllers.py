@@ -74,6 +74,19 @@ def test_the_shipped_policy_meets_the_bar() -> None:
     from evaluate import load_policy
 
     pretrained = Path(__file__).resolve().parents[2] / "agents" / "pretrained"
-    s = run_episodes(load_policy(str(pretrained), SEEDS, {}), SEEDS, 1000, {})["summary"]
+    policy = load_policy(str(pretrained), SEEDS, None, [])
+    s = run_episodes(policy, SEEDS, 1000, policy.env_kwargs or {})["summary"]
     assert s["time_in_band"] >= 0.99
     assert s["delta_v_efficiency"] >= 0.9
+
+
+def test_plotted_means_hold_ended_episodes_at_their_last_value() -> None:
+    """Episodes that end early must not pull the plotted cumulative delta-v down (noop's drag line once fell)."""
+    from evaluate import _held
+
+    series = run_episodes(Policy("noop", NoOp()), 4, 1000, {})["series"]
+    assert np.isnan(series["drag_dv"][-1]).any()  # some noop episodes end early
+    mean = np.mean(_held(series["drag_dv"]), axis=1)
+    assert np.all(np.diff(mean) >= 0.0)
+    ended = np.isnan(series["drag_dv"][-1])
+    assert np.isnan(series["thrust"][-1][ended]).all()  # an ended episode's thrust line stops instead of running at 0

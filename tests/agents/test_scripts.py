@@ -47,19 +47,22 @@ def _run(args: list[str], **kw: object) -> subprocess.CompletedProcess[str]:
 @pytest.fixture(scope="module")
 def run_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
     out = tmp_path_factory.mktemp("runs") / "ppo"
-    done = _run([*TRAIN, "--out", str(out), "--total-timesteps", "4096", "--seed", "3", *SMALL])
+    done = _run([*TRAIN, "--out", str(out), "--total-timesteps", "4096", "--seed", "3", "--env-kwargs",
+                 '{"band_m": 400}', *SMALL])  # fmt: skip
     assert done.returncode == 0, done.stderr
     return out
 
 
 @pytest.mark.slow
 def test_training_writes_a_reproducible_run_folder(run_dir: Path) -> None:
-    for name in ("model.zip", "vecnormalize.pkl", "config.yml", "command.txt", "evaluations.npz", "best_model.zip"):
+    for name in ("model.zip", "vecnormalize.pkl", "config.yml", "command.txt", "evaluations.npz", "best_model.zip",
+                 "best_vecnormalize.pkl"):  # fmt: skip
         assert (run_dir / name).is_file(), name
     assert list((run_dir / "checkpoints").glob("*.zip")) and list((run_dir / "checkpoints").glob("*vecnormalize*.pkl"))
     assert list((run_dir / "tb").rglob("events.out.tfevents.*"))
     config = (run_dir / "config.yml").read_text()
-    assert "n_timesteps: 4096" in config and "seed: 3" in config
+    assert "n_timesteps: 4096" in config and "seed: 3" in config and "band_m: 400" in config
+    assert "eval_freq: 2048" in config and "checkpoint_freq: 2048" in config  # the run settings, for --resume
     assert "--total-timesteps 4096" in (run_dir / "command.txt").read_text()
 
 
@@ -80,7 +83,16 @@ def test_evaluate_compares_a_run_and_controllers(run_dir: Path, tmp_path: Path) 
         report["policies"]["deadband"]["per_episode"]["density_scale"]
         == report["policies"]["ppo"]["per_episode"]["density_scale"]
     )
-    assert "| deadband |" in (out / "metrics.md").read_text()
+    # every policy in the env the run was trained for, and the table says which
+    assert all(m["env_kwargs"] == {"band_m": 400} for m in report["policies"].values())
+    table = (out / "metrics.md").read_text()
+    assert "| deadband |" in table and 'Env kwargs of every policy: {"band_m": 400}' in table
+    # an explicit --env-kwargs overrides it, and says so
+    again = _run([*EVALUATE, "--policy", str(run_dir), "--policy", "feedback", "--episodes", "1", "--out", str(out),
+                  "--env-kwargs", "{}"])  # fmt: skip
+    assert again.returncode == 0, again.stderr
+    assert "trained with env kwargs {'band_m': 400}, evaluated with {} (--env-kwargs)" in again.stdout
+    assert not (out / "deadband.png").exists()  # the earlier evaluation's picture is gone, not passed off as new
 
 
 @pytest.mark.slow
@@ -89,13 +101,122 @@ def test_resume_continues_the_run(run_dir: Path, tmp_path: Path) -> None:
 
     copy = tmp_path / "resumed"
     shutil.copytree(run_dir, copy)
-    config = copy / "config.yml"
-    config.write_text(config.read_text().replace("n_timesteps: 4096", "n_timesteps: 6144"))
-    done = _run([*TRAIN, "--out", str(copy), "--resume", *SMALL])
+    done = _run([*TRAIN, "--out", str(copy), "--resume", "--total-timesteps", "6144", "--no-progress-bar"])
     assert done.returncode == 0, done.stderr
     assert "after 6144 timesteps" in done.stdout
+    config = (copy / "config.yml").read_text()
+    assert "n_timesteps: 6144" in config and "eval_freq: 2048" in config  # the override is kept, the rest stays
     refused = _run([*TRAIN, "--out", str(copy), "--total-timesteps", "2048", *SMALL])
-    assert refused.returncode != 0 and "already holds a run" in refused.stderr
+    assert refused.returncode == 2 and "already holds a run" in refused.stderr
+    changed = _run([*TRAIN, "--out", str(copy), "--resume", "--n-envs", "8"])
+    assert changed.returncode == 2 and "--n-envs: a resumed run keeps its 4" in changed.stderr
+
+
+@pytest.mark.slow
+def test_a_killed_run_resumes_from_its_newest_checkpoint(run_dir: Path, tmp_path: Path) -> None:
+    import shutil
+
+    copy = tmp_path / "killed"
+    shutil.copytree(run_dir, copy)
+    (copy / "model.zip").unlink()  # killed before it could save
+    (copy / "vecnormalize.pkl").unlink()
+    done = _run([*TRAIN, "--out", str(copy), "--resume", "--total-timesteps", "6144", "--no-progress-bar"])
+    assert done.returncode == 0, done.stderr
+    assert "resuming from" in done.stderr and "ppo_4096_steps.zip" in done.stderr
+    assert "after 6144 timesteps" in done.stdout and (copy / "vecnormalize.pkl").is_file()
+
+
+@pytest.mark.slow
+def test_evaluate_pairs_each_model_with_its_own_statistics(run_dir: Path, tmp_path: Path) -> None:
+    checkpoint = run_dir / "checkpoints" / "ppo_4096_steps.zip"
+    done = _run([*EVALUATE, "--policy", str(checkpoint), "--policy", str(run_dir / "best_model.zip"),
+                 "--episodes", "1", "--out", str(tmp_path / "eval")])  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    assert set(json.loads((tmp_path / "eval" / "metrics.json").read_text())["policies"]) == {
+        "ppo_4096_steps",
+        "best_model",
+    }
+    lonely = tmp_path / "lonely"
+    lonely.mkdir()
+    import shutil
+
+    shutil.copy(checkpoint, lonely / checkpoint.name)
+    refused = _run([*EVALUATE, "--policy", str(lonely / checkpoint.name), "--out", str(tmp_path / "e2")])
+    assert refused.returncode == 2 and "ppo_vecnormalize_4096_steps.pkl not found" in refused.stderr
+
+
+@pytest.mark.slow
+def test_a_short_run_still_evaluates_and_checkpoints(tmp_path: Path) -> None:
+    out = tmp_path / "short"
+    done = _run([*TRAIN, "--out", str(out), "--total-timesteps", "3000", "--n-envs", "4", "--no-progress-bar"])
+    assert done.returncode == 0, done.stderr
+    assert "rounded up to 3,072" in done.stderr  # whole rollouts: the progress bar ends at its total
+    assert (out / "evaluations.npz").is_file() and list((out / "checkpoints").glob("*.zip"))
+
+
+@pytest.mark.slow
+def test_sigterm_saves_like_ctrl_c(tmp_path: Path) -> None:
+    out = tmp_path / "terminated"
+    proc = subprocess.Popen([*TRAIN, "--out", str(out), "--total-timesteps", "10000000", *SMALL], cwd=ROOT,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)  # fmt: skip
+    deadline = time.time() + 120
+    while not list((out / "checkpoints").glob("*.zip")) and time.time() < deadline:
+        time.sleep(0.2)
+    proc.send_signal(signal.SIGTERM)
+    stdout, stderr = proc.communicate(timeout=120)
+    assert proc.returncode == 143, stderr
+    assert (
+        "terminated (SIGTERM) at" in stdout and (out / "model.zip").is_file() and (out / "vecnormalize.pkl").is_file()
+    )
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["--env-kwargs", "{band_m: 300}"],
+        ["--env-kwargs", "[300]"],
+        ["--env-kwargs", '{"band_m": -1}'],
+        ["--env-kwargs", '{"no_such_kwarg": 1}'],
+        ["--total-timesteps", "-5"],
+        ["--n-envs", "0"],
+        ["--eval-freq", "often"],
+        ["--hyperparams", "no/such/file.yml"],
+        ["--resume"],
+    ],
+    ids=["not-json", "not-an-object", "out-of-range", "unknown-kwarg", "negative-budget", "no-envs", "not-a-number",
+         "no-hyperparams", "resume-nothing"],
+)  # fmt: skip
+def test_bad_training_input_exits_2_with_one_line_and_writes_nothing(tmp_path: Path, args: list[str]) -> None:
+    out = tmp_path / "run"
+    done = _run([*TRAIN, "--out", str(out), *args])
+    assert done.returncode == 2, done.stderr
+    lines = done.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("error: ") and "error: error" not in lines[0], done.stderr
+    assert not out.exists()
+
+
+def test_a_new_run_refuses_a_folder_with_checkpoints_and_resume_needs_statistics(tmp_path: Path) -> None:
+    out = tmp_path / "run"
+    (out / "checkpoints").mkdir(parents=True)
+    (out / "checkpoints" / "ppo_2048_steps.zip").write_bytes(b"x")
+    done = _run([*TRAIN, "--out", str(out), "--total-timesteps", "2048"])
+    assert done.returncode == 2 and "already holds a run (checkpoints/)" in done.stderr
+    (out / "config.yml").write_text("env_id: OrbitKeep-v0\nseed: 0\nenv_kwargs: {}\nhyperparams: {n_envs: 4, "
+                                    "n_steps: 256, normalize: true, n_timesteps: 4096, gamma: 0.99}\n")  # fmt: skip
+    (out / "model.zip").write_bytes(b"x")
+    done = _run([*TRAIN, "--out", str(out), "--resume"])
+    assert done.returncode == 2 and "vecnormalize.pkl not found" in done.stderr
+
+
+def test_evaluate_refuses_bad_output_and_env_kwargs(tmp_path: Path) -> None:
+    afile = tmp_path / "a_file"
+    afile.write_text("")
+    done = _run([*EVALUATE, "--policy", "noop", "--out", str(afile)])
+    assert done.returncode == 2 and "--out:" in done.stderr and "is a file" in done.stderr
+    for bad, message in (("{oops", "not JSON"), ('{"band_m": -3}', "band_m")):
+        done = _run([*EVALUATE, "--policy", "noop", "--env-kwargs", bad, "--out", str(tmp_path / "e")])
+        assert done.returncode == 2 and message in done.stderr and len(done.stderr.strip().splitlines()) == 1
+    assert not (tmp_path / "e").exists()
 
 
 @pytest.mark.slow

@@ -1,0 +1,175 @@
+"""Run folders: the layout train_ppo.py writes and evaluate.py reads, and the scripts' input errors.
+
+A run folder holds config.yml (env id, seed, env kwargs, hyperparameters and
+the run settings), model.zip + vecnormalize.pkl (the final model and its
+normalisation statistics), best_model.zip + best_vecnormalize.pkl (the best
+evaluation so far, with the statistics of that moment), evaluations.npz,
+checkpoints/ppo_<n>_steps.zip + checkpoints/ppo_vecnormalize_<n>_steps.pkl,
+command.txt and tb/. Every model file has exactly one statistics file
+(`stats_for`), so no model is ever paired with another moment's statistics.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import re
+import sys
+from pathlib import Path
+from typing import Any, NoReturn
+
+import yaml
+
+CONFIG = "config.yml"
+MODEL = "model.zip"
+STATS = "vecnormalize.pkl"
+BEST = "best_model.zip"
+BEST_STATS = "best_vecnormalize.pkl"
+CHECKPOINTS = "checkpoints"
+PREFIX = "ppo"
+RUN_FILES = (CONFIG, MODEL, STATS, BEST, BEST_STATS, "evaluations.npz", "command.txt")
+_CHECKPOINT = re.compile(r"(?P<prefix>.+)_(?P<steps>\d+)_steps\.zip")
+
+
+class UserError(Exception):
+    """Bad input from the user: one line naming the input and what is valid, exit status 2, nothing written."""
+
+
+class HelpFormatter(argparse.ArgumentDefaultsHelpFormatter, argparse.RawDescriptionHelpFormatter):
+    """--help keeps the module docstring's layout and shows every default."""
+
+
+class Parser(argparse.ArgumentParser):
+    """An ArgumentParser whose errors are one line on stderr, exit status 2."""
+
+    def __init__(self, description: str | None) -> None:
+        super().__init__(description=description, formatter_class=HelpFormatter)
+
+    def error(self, message: str) -> NoReturn:
+        print(f"error: {message} (see --help)", file=sys.stderr)
+        raise SystemExit(2)
+
+
+def positive(text: str) -> int:
+    """argparse type of a count that must be >= 1."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be an integer >= 1 (got {text!r})") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be an integer >= 1 (got {value})")
+    return value
+
+
+def env_kwargs_arg(text: str) -> dict[str, Any]:
+    """argparse type of --env-kwargs: a JSON object."""
+    try:
+        value = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise argparse.ArgumentTypeError(f"not JSON ({exc.msg} at character {exc.pos}): {text!r}") from None
+    if not isinstance(value, dict):
+        raise argparse.ArgumentTypeError(f"must be a JSON object such as '{{\"band_m\": 300}}' (got {text!r})")
+    return value
+
+
+def check_env_kwargs(kwargs: dict[str, Any], flag: str = "--env-kwargs") -> None:
+    """UserError naming the bad kwarg (the env config's own message) unless OrbitKeep-v0 accepts `kwargs`."""
+    from orbit_gym.envs.config import OrbitKeepConfig
+
+    try:
+        OrbitKeepConfig(**kwargs)
+    except TypeError as exc:  # an unknown keyword
+        raise UserError(f"{flag}: {exc}".replace("OrbitKeepConfig.__init__()", "OrbitKeep-v0")) from None
+    except ValueError as exc:
+        raise UserError(f"{flag}: {exc}") from None
+
+
+def checkpoint_stats(model_file: Path) -> Path | None:
+    """checkpoints/ppo_<n>_steps.zip -> checkpoints/ppo_vecnormalize_<n>_steps.pkl (None: not a checkpoint)."""
+    m = _CHECKPOINT.fullmatch(model_file.name)
+    if m is None:
+        return None
+    return model_file.with_name(f"{m['prefix']}_vecnormalize_{m['steps']}_steps.pkl")
+
+
+def newest_checkpoint(folder: Path) -> tuple[Path, Path] | None:
+    """(model, statistics) of the run's newest checkpoint that has both files, or None."""
+    found = []
+    for f in (folder / CHECKPOINTS).glob(f"{PREFIX}_*_steps.zip"):
+        m = _CHECKPOINT.fullmatch(f.name)
+        stats = checkpoint_stats(f)
+        if m is not None and stats is not None and stats.is_file():
+            found.append((int(m["steps"]), f, stats))
+    if not found:
+        return None
+    _, model, stats = max(found)
+    return model, stats
+
+
+def stats_for(model_file: Path) -> Path:
+    """The statistics file that belongs to `model_file` (which may not exist yet).
+
+    model.zip -> vecnormalize.pkl; best_model.zip -> best_vecnormalize.pkl; a
+    checkpoint -> its own statistics; an rl_zoo3 run (`<env id>.zip`,
+    `best_model.zip`) -> `<env id>/vecnormalize.pkl` (rl_zoo3 keeps only the
+    final statistics: its best model is paired with them, and `evaluate.py`
+    says so).
+    """
+    folder = model_file.parent
+    checkpoint = checkpoint_stats(model_file)
+    if checkpoint is not None:
+        return checkpoint
+    if model_file.name == BEST and not (folder / BEST_STATS).is_file():
+        zoo = list(folder.glob(f"*/{STATS}"))
+        if len(zoo) == 1:
+            return zoo[0]
+    if model_file.name == BEST:
+        return folder / BEST_STATS
+    zoo_stats = folder / model_file.stem / STATS
+    if model_file.name != MODEL and zoo_stats.is_file():
+        return zoo_stats
+    return folder / STATS
+
+
+def run_config(model_file: Path) -> dict[str, Any] | None:
+    """config.yml of the run a model file belongs to (its folder, or the run folder above checkpoints/)."""
+    for folder in (model_file.parent, model_file.parent.parent):
+        path = folder / CONFIG
+        if path.is_file():
+            try:
+                config = yaml.safe_load(path.read_text())
+            except yaml.YAMLError as exc:
+                raise UserError(f"{path}: not a readable config ({exc})") from None
+            if isinstance(config, dict) and "env_kwargs" in config:
+                return config
+    return None
+
+
+def holds_a_run(folder: Path) -> list[str]:
+    """The run files already in `folder` (a fresh run must not mix with them)."""
+    names = [n for n in RUN_FILES if (folder / n).exists()]
+    if any((folder / CHECKPOINTS).glob("*")):
+        names.append(CHECKPOINTS + "/")
+    return names
+
+
+__all__ = [
+    "BEST",
+    "BEST_STATS",
+    "CHECKPOINTS",
+    "CONFIG",
+    "MODEL",
+    "PREFIX",
+    "STATS",
+    "HelpFormatter",
+    "Parser",
+    "UserError",
+    "check_env_kwargs",
+    "checkpoint_stats",
+    "env_kwargs_arg",
+    "holds_a_run",
+    "newest_checkpoint",
+    "positive",
+    "run_config",
+    "stats_for",
+]
