@@ -6,8 +6,11 @@ Hyperparameters come from agents/hyperparams/ppo.yml (keyed by env id, in
 rl-baselines3-zoo's format) and can be overridden on the command line. The
 run folder holds what reproduces and reloads the run (agents/runs.py):
 config.yml (with the run settings), model.zip + vecnormalize.pkl,
-best_model.zip + best_vecnormalize.pkl, evaluations.npz, checkpoints/ (each
-with its own statistics), command.txt and TensorBoard logs (tb/).
+best_model.zip + best_vecnormalize.pkl, evaluations.npz and
+learning_curve.png, checkpoints/ (each with its own statistics), command.txt
+and TensorBoard logs (tb/: SB3's, and `orbit/` time in band, delta-v, drag
+delta-v and efficiency of the last 100 training episodes). Each evaluation
+prints one line; the run ends with a summary.
 
 Evaluation and checkpoint intervals default to a tenth and a fifth of the
 budget (at most 100k and 200k steps), so a short run still writes them.
@@ -176,6 +179,7 @@ def main(argv: list[str] | None = None) -> int:
         print(note, file=sys.stderr)
 
     import torch
+    from feedback import EpisodeMetrics, PrintEvaluation, learning_curve, summary
     from stable_baselines3 import PPO
     from stable_baselines3.common.callbacks import BaseCallback, CallbackList, CheckpointCallback, EvalCallback
     from stable_baselines3.common.vec_env import VecNormalize
@@ -221,8 +225,10 @@ def main(argv: list[str] | None = None) -> int:
     with open(out / "command.txt", "a") as f:
         f.write(shlex.join([sys.executable, *sys.argv]) + "\n")
 
+    metrics = EpisodeMetrics()
     callbacks = CallbackList(
         [
+            metrics,
             EvalCallback(
                 eval_env,
                 n_eval_episodes=run["eval_episodes"],
@@ -232,6 +238,7 @@ def main(argv: list[str] | None = None) -> int:
                 deterministic=True,
                 verbose=0,
                 callback_on_new_best=SaveBestStats(),
+                callback_after_eval=PrintEvaluation(metrics),
             ),
             CheckpointCallback(
                 save_freq=max(1, run["checkpoint_freq"] // n_envs),
@@ -263,6 +270,10 @@ def main(argv: list[str] | None = None) -> int:
     if isinstance(train_env, VecNormalize):
         train_env.save(str(out / STATS))
     print(f"saved {out / MODEL} after {model.num_timesteps} timesteps")
+    print(summary(metrics, model.num_timesteps, out))
+    curve = learning_curve(out)
+    if curve is not None:
+        print(f"learning curve: {curve}; TensorBoard: tensorboard --logdir {out / 'tb'}")
     return status
 
 

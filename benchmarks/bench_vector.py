@@ -110,7 +110,10 @@ def main() -> None:
     print(f"| OrbitKeepVectorEnv | {native_sps:,.0f} |")
     print(f"| make_vec sync over OrbitKeep-v0 | {sync_sps:,.0f} |")
     print(f"| bare integration kernel, same substeps | {bare256:,.0f} |")
-    print(f"\nratio {native_sps / sync_sps:.1f}x (bar: >= 30x); the integration alone is {bare256 / sync_sps:.1f}x\n")
+    print(
+        f"\nratio {native_sps / sync_sps:.1f}x (bar: >= 30x, not reachable here: the integration alone is "
+        f"{bare256 / sync_sps:.1f}x the sync loop)\n"
+    )
 
     if args.skip_ppo:
         return

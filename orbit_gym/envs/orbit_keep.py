@@ -53,7 +53,7 @@ def observation_bounds(cfg: NDArray[np.float64]) -> tuple[NDArray[np.float32], N
 
 
 class OrbitKeepEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
-    """
+    r"""
     ## Description
 
     A small satellite on a low Earth orbit loses altitude to atmospheric drag;
@@ -156,6 +156,25 @@ class OrbitKeepEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
       valid scenario reaches it) is undone and ends the episode.
     - Truncated: by the TimeLimit of `gym.make` after 1440 steps (10 days of
       10-minute decisions); the env never truncates by itself.
+
+    ## Info
+
+    Every step's (and reset's) `info`, true values (the observation is built
+    from them):
+
+    | Key | Unit | Meaning |
+    |---|---|---|
+    | sma_error_m | m | tracked (energy-based) sma minus the target |
+    | altitude_m | m | altitude at the end of the step (geodetic by default) |
+    | in_band | bool | \|sma_error_m\| <= band_m |
+    | delta_v_mps | m/s | delta-v spent by thrust, cumulative over the episode |
+    | drag_delta_v_mps | m/s | delta-v drag took, cumulative over the episode (what a perfect keeper gives back) |
+    | propellant_kg | kg | propellant left |
+    | sim_time_s | s | simulated time since reset (where the episode ended, if it ended inside the step) |
+    | reward_in_band, reward_tracking, reward_propellant, reward_terminal | - | this step's reward terms (their sum) |
+    | step_delta_v_mps | m/s | delta-v spent in this step |
+    | density_scale | - | the episode's density scale |
+    | eccentricity | - | osculating eccentricity |
 
     ## Arguments
 

@@ -50,6 +50,7 @@ def run_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
     done = _run([*TRAIN, "--out", str(out), "--total-timesteps", "4096", "--seed", "3", "--env-kwargs",
                  '{"band_m": 400}', *SMALL])  # fmt: skip
     assert done.returncode == 0, done.stderr
+    assert "[2,048 steps] evaluation return" in done.stdout and "summary: 4,096 steps" in done.stdout, done.stdout
     return out
 
 
@@ -59,7 +60,9 @@ def test_training_writes_a_reproducible_run_folder(run_dir: Path) -> None:
                  "best_vecnormalize.pkl"):  # fmt: skip
         assert (run_dir / name).is_file(), name
     assert list((run_dir / "checkpoints").glob("*.zip")) and list((run_dir / "checkpoints").glob("*vecnormalize*.pkl"))
-    assert list((run_dir / "tb").rglob("events.out.tfevents.*"))
+    events = list((run_dir / "tb").rglob("events.out.tfevents.*"))
+    assert events and b"orbit/time_in_band" in b"".join(e.read_bytes() for e in events)  # the station-keeping metrics
+    assert (run_dir / "learning_curve.png").stat().st_size > 5_000
     config = (run_dir / "config.yml").read_text()
     assert "n_timesteps: 4096" in config and "seed: 3" in config and "band_m: 400" in config
     assert "eval_freq: 2048" in config and "checkpoint_freq: 2048" in config  # the run settings, for --resume

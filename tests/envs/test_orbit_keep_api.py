@@ -242,3 +242,13 @@ def test_random_kwargs_and_actions_keep_observations_in_their_space(kwargs: dict
         assert all(math.isfinite(float(v)) for v in info.values())
         if terminated or truncated:
             obs, _ = env.reset()
+
+
+def test_the_docstring_lists_every_info_key() -> None:
+    from orbit_gym.envs import OrbitKeepEnv
+    from orbit_gym.envs.kernel import INFO_KEYS
+
+    doc = OrbitKeepEnv.__doc__ or ""
+    section = doc.split("## Info", 1)[1].split("## Arguments", 1)[0]
+    for key in INFO_KEYS:
+        assert key in section, key
