@@ -222,6 +222,26 @@ def plot(name: str, result: dict[str, Any], path: Path) -> None:
     fig.savefig(path)
 
 
+def record_video(policy: Policy, seed: int, env_kwargs: dict[str, Any], path: Path) -> int:
+    """An mp4 of one episode (the scenario of `seed`, as in the evaluation) at 30 frames a second; its frames."""
+    from moviepy.video.io.ImageSequenceClip import ImageSequenceClip
+
+    from orbit_gym.envs import OrbitKeepEnv
+
+    env = OrbitKeepEnv(render_mode="rgb_array", **env_kwargs)
+    steps = OrbitKeepVectorEnv(1, **env_kwargs).max_episode_steps
+    obs, _ = env.reset(seed=seed)
+    frames = [env.render()]
+    for _ in range(steps):
+        obs, _, terminated, _, _ = env.step(policy.act(obs[None])[0])
+        frames.append(env.render())
+        if terminated:
+            break
+    env.close()
+    ImageSequenceClip(frames, fps=30).write_videofile(str(path), logger=None)
+    return len(frames)
+
+
 def _held(x: np.ndarray) -> np.ndarray:
     """Columns of a (time, episode) series carried forward past their last value (NaN after an episode ended)."""
     out = x.copy()
@@ -238,6 +258,14 @@ def parse_args(argv: list[str] | None) -> Any:
     p.add_argument("--seed", type=int, default=1000, help="episode k uses seed + k")
     p.add_argument("--out", type=Path, default=Path("eval"))
     p.add_argument("--env-kwargs", type=env_kwargs_arg, default=None, help="JSON: the env of every policy")
+    p.add_argument(
+        "--video",
+        type=int,
+        action="append",
+        default=[],
+        metavar="K",
+        help="also write <policy>_episode<K>.mp4 of episode K (0-based; repeatable)",
+    )
     return p.parse_args(argv)
 
 
@@ -249,6 +277,9 @@ def main(argv: list[str] | None = None) -> int:
             raise InputError(f"--out: {args.out} is a file, not a folder")
         if args.env_kwargs is not None:
             check_env_kwargs(args.env_kwargs)
+        for k in args.video:
+            if not 0 <= k < args.episodes:
+                raise InputError(f"--video: episode {k} is not in 0..{args.episodes - 1} (--episodes {args.episodes})")
         policies = [load_policy(spec, args.episodes, args.env_kwargs, notes) for spec in args.policy]
         names = [p.name for p in policies]
         if len(set(names)) != len(names):
@@ -292,10 +323,14 @@ def main(argv: list[str] | None = None) -> int:
     args.out.parent.mkdir(parents=True, exist_ok=True)
     staging = Path(tempfile.mkdtemp(prefix=".eval-", dir=args.out.parent))
     try:
-        (staging / "metrics.json").write_text(json.dumps(report, indent=2))
         (staging / "metrics.md").write_text(table)
         for name, r in results.items():
             plot(name, r, staging / f"{name}.png")
+        for p in policies:
+            for k in sorted(set(args.video)):
+                record_video(p, args.seed + k, p.env_kwargs or {}, staging / f"{p.name}_episode{k}.mp4")
+                report["files"].append(f"{p.name}_episode{k}.mp4")
+        (staging / "metrics.json").write_text(json.dumps(report, indent=2))
         args.out.mkdir(exist_ok=True)
         for stale in _previous_files(args.out):  # an earlier evaluation's pictures must not pass for this one's
             (args.out / stale).unlink(missing_ok=True)

@@ -1,12 +1,17 @@
-"""Frames of an OrbitKeep episode: the orbit, the tracked error against the band, delta-v against drag.
+"""Frames of an OrbitKeep episode: the satellite on its orbit, the tracked error against the band, delta-v
+against drag.
 
 matplotlib is imported here only, when an env first renders. `rgb_array`
 frames come from an off-screen Agg canvas (headless); `human` mode shows the
-same figure in a window when matplotlib has an interactive backend.
+same figure in a window when matplotlib has an interactive backend, and
+warns once when it has none. Frames are blitted: the axes, the band, the
+legends are drawn once (again only when an axis range must grow) and each
+frame redraws only the moving artists on a copy of that background.
 """
 
 from __future__ import annotations
 
+import warnings
 import weakref
 from typing import Any
 
@@ -18,16 +23,21 @@ from orbit_gym.physics import R_EARTH
 # History columns (see OrbitKeepEnv._record).
 H_TIME, H_SMA, H_DV, H_DRAG_DV, H_POS = 0, 1, 2, 3, 4
 _NON_INTERACTIVE = ("agg", "pdf", "ps", "svg", "cairo", "template", "inline")
+TRAIL = 10
+"""positions in the orbit panel's trail (one orbit of 10-minute decisions at 350 km)"""
 
 
 class Renderer:
     """Draws episode histories (rows of time [s], sma error [m], delta-v [m/s], drag delta-v [m/s], r [m] ...)."""
 
-    def __init__(self, band_m: float, box_multiple: float, *, human: bool = False, dpi: int = 80) -> None:
+    def __init__(
+        self, band_m: float, box_multiple: float, episode_days: float = 10.0, *, human: bool = False, dpi: int = 80
+    ) -> None:
         import matplotlib
 
         self._band = band_m
         self._box = box_multiple * band_m
+        self._days = float(episode_days)
         self._window = False
         self._pyplot = human
         if human:
@@ -37,69 +47,96 @@ class Renderer:
             # pyplot keeps every figure it made until plt.close, window or not: close it with the
             # renderer, and when an env is dropped without close().
             weakref.finalize(self, plt.close, self._fig)
-            self._window = not any(k in matplotlib.get_backend().lower() for k in _NON_INTERACTIVE)
+            backend = matplotlib.get_backend()
+            self._window = not any(k in backend.lower() for k in _NON_INTERACTIVE)
             if self._window:
                 plt.show(block=False)
+            else:
+                warnings.warn(
+                    f"render_mode='human': matplotlib's backend {backend!r} has no window, so nothing is shown; "
+                    "use render_mode='rgb_array' for frames (or set MPLBACKEND to an interactive backend)",
+                    UserWarning,
+                    stacklevel=3,
+                )
         else:
             from matplotlib.backends.backend_agg import FigureCanvasAgg
             from matplotlib.figure import Figure
 
             self._fig = Figure(figsize=(10, 3.2), dpi=dpi)
             FigureCanvasAgg(self._fig)
-        self._axes = self._fig.subplots(1, 3, gridspec_kw={"width_ratios": [1, 1.6, 1.6]})
-        self._fig.subplots_adjust(left=0.04, right=0.98, bottom=0.17, top=0.88, wspace=0.3)
-
-    def draw(self, history: NDArray[np.float64]) -> NDArray[np.uint8]:
-        """Redraw from `history` (steps x columns); returns the frame (H x W x 3, uint8)."""
-        orbit, error, dv = self._axes
-        for ax in self._axes:
-            ax.clear()
-        days = history[:, H_TIME] / 86400.0
-        self._draw_orbit(orbit, history[:, H_POS : H_POS + 3])
-        error.axhspan(-self._band, self._band, color="tab:green", alpha=0.15, label="band")
-        for y, label in ((-self._box, "termination"), (self._box, None)):
-            error.axhline(y, color="tab:red", lw=0.8, ls="--", label=label)
-        error.plot(days, history[:, H_SMA], color="tab:blue", lw=1.2, label="tracked error")
+        orbit, error, dv = self._fig.subplots(1, 3, gridspec_kw={"width_ratios": [1, 1.6, 1.6]})
+        self._fig.subplots_adjust(left=0.02, right=0.98, bottom=0.17, top=0.88, wspace=0.25)
+        self._axes = (orbit, error, dv)
+        self._static(orbit, error, dv)
+        blue, red = "tab:blue", "tab:red"
+        self._trail = orbit.plot([], [], color=blue, lw=1.0, animated=True)[0]
+        self._satellite = orbit.plot([], [], "o", color=red, ms=5, animated=True)[0]
+        self._clock = orbit.text(0.02, 0.02, "", transform=orbit.transAxes, fontsize=8, animated=True)
+        self._error = error.plot([], [], color=blue, lw=1.2, label="tracked error", animated=True)[0]
+        self._dv = dv.plot([], [], color="tab:orange", label="thrust delta-v", animated=True)[0]
+        self._drag = dv.plot([], [], color="tab:gray", ls="--", label="drag delta-v", animated=True)[0]
+        self._moving = (self._trail, self._satellite, self._clock, self._error, self._dv, self._drag)
         error.legend(loc="lower left", fontsize=7)
+        dv.legend(loc="upper left", fontsize=8)
+        self._limits: tuple[float, float, float] | None = None
+        self._background: Any = None
+
+    def _static(self, orbit: Any, error: Any, dv: Any) -> None:
+        from matplotlib.patches import Circle
+
+        orbit.add_patch(Circle((0.0, 0.0), R_EARTH / 1e3, color="tab:cyan", alpha=0.5))
+        orbit.set_aspect("equal")
+        orbit.set_xticks([])
+        orbit.set_yticks([])
+        orbit.set_title("orbit (ECI, from the north)", fontsize=10)
+        error.axhspan(-self._band, self._band, color="tab:green", alpha=0.15, label="band")
+        error.axhline(-self._box, color="tab:red", lw=0.8, ls="--", label="termination")
+        error.axhline(self._box, color="tab:red", lw=0.8, ls="--")
         error.set_ylim(-1.15 * self._box, 1.15 * self._box)
         error.set_xlabel("time [days]")
         error.set_title("tracked sma error [m]", fontsize=10)
-        dv.plot(days, history[:, H_DV], color="tab:orange", label="thrust delta-v")
-        dv.plot(days, history[:, H_DRAG_DV], color="tab:gray", ls="--", label="drag delta-v")
         dv.set_xlabel("time [days]")
         dv.set_title("cumulative delta-v [m/s]", fontsize=10)
-        dv.legend(loc="upper left", fontsize=8)
+
+    def draw(self, history: NDArray[np.float64], *, redraw: bool = False) -> NDArray[np.uint8]:
+        """Draw `history` (steps x columns); returns the frame (H x W x 3, uint8). `redraw` redraws the
+        background too (it is redrawn anyway when an axis range grows)."""
+        days = history[:, H_TIME] / 86400.0
+        xy = history[:, H_POS : H_POS + 2] / 1e3  # ECI x, y [km]: the orbit seen from above the north pole
+        top = max(float(np.nanmax(history[:, [H_DV, H_DRAG_DV]])), 0.0)
+        reach = max(float(np.abs(xy).max()), R_EARTH / 1e3)
+        orbit_lim = self._limits[2] if self._limits and reach <= self._limits[2] else 1.15 * reach
+        limits = (
+            _grown(self._limits[0] if self._limits else self._days, float(days[-1])),
+            _grown(self._limits[1] if self._limits else 0.5, top),
+            orbit_lim,
+        )
         canvas: Any = self._fig.canvas  # Agg (or an interactive backend built on it)
-        canvas.draw()
+        if redraw or limits != self._limits:  # an axis range grew: redraw the background once
+            _, error, dv = self._axes
+            error.set_xlim(0.0, limits[0])
+            dv.set_xlim(0.0, limits[0])
+            dv.set_ylim(0.0, limits[1])
+            self._axes[0].set_xlim(-limits[2], limits[2])
+            self._axes[0].set_ylim(-limits[2], limits[2])
+            canvas.draw()
+            self._background = canvas.copy_from_bbox(self._fig.bbox)
+            self._limits = limits
+        else:
+            canvas.restore_region(self._background)
+        trail = xy[-TRAIL:]
+        self._trail.set_data(trail[:, 0], trail[:, 1])
+        self._satellite.set_data(trail[-1:, 0], trail[-1:, 1])
+        self._clock.set_text(f"day {days[-1]:.2f}")
+        self._error.set_data(days, history[:, H_SMA])
+        self._dv.set_data(days, history[:, H_DV])
+        self._drag.set_data(days, history[:, H_DRAG_DV])
+        for artist in self._moving:
+            artist.axes.draw_artist(artist)
         if self._window:
+            canvas.blit(self._fig.bbox)
             canvas.flush_events()
         return np.asarray(canvas.buffer_rgba())[..., :3].copy()
-
-    @staticmethod
-    def _draw_orbit(ax: Any, positions: NDArray[np.float64]) -> None:
-        """The last ~orbit in its own plane (positions and their mean circle), to scale, around the Earth."""
-        ax.add_patch(_circle(R_EARTH / 1e3))
-        last = positions[-1]
-        recent = positions[-12:]
-        if len(recent) >= 2 and np.linalg.norm(np.cross(recent[-2], last)) > 0:
-            e1 = last / np.linalg.norm(last)
-            n = np.cross(recent[-2], last)
-            e2 = np.cross(n / np.linalg.norm(n), e1)
-            xy = np.stack([recent @ e1, recent @ e2], axis=1) / 1e3
-        else:
-            xy = np.array([[np.linalg.norm(last) / 1e3, 0.0]])
-        radius = float(np.mean(np.hypot(xy[:, 0], xy[:, 1])))
-        angle = np.linspace(0.0, 2.0 * np.pi, 181)
-        ax.plot(radius * np.cos(angle), radius * np.sin(angle), color="tab:blue", lw=1.0)
-        ax.plot(xy[:, 0], xy[:, 1], ".", color="tab:blue", ms=3)
-        ax.plot(xy[-1, 0], xy[-1, 1], "o", color="tab:red", ms=4)
-        lim = 1.15 * max(float(np.max(np.abs(xy))), R_EARTH / 1e3)
-        ax.set_xlim(-lim, lim)
-        ax.set_ylim(-lim, lim)
-        ax.set_aspect("equal")
-        ax.set_xticks([])
-        ax.set_yticks([])
-        ax.set_title("orbit (its plane, to scale)", fontsize=10)
 
     def close(self) -> None:
         if self._pyplot:
@@ -109,7 +146,8 @@ class Renderer:
             self._pyplot = False
 
 
-def _circle(radius_km: float) -> Any:
-    from matplotlib.patches import Circle
-
-    return Circle((0.0, 0.0), radius_km, color="tab:cyan", alpha=0.5)
+def _grown(limit: float, value: float) -> float:
+    """`limit`, doubled until it holds `value` (so a growing range redraws the background O(log) times)."""
+    while value > limit:
+        limit *= 2.0
+    return limit

@@ -291,7 +291,8 @@ class OrbitKeepEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         from orbit_gym.render import Renderer  # matplotlib is imported only here
 
         if self._renderer is None:
-            self._renderer = Renderer(self.config.band_m, self.config.box_multiple, human=self.render_mode == "human")
+            cfg = self.config
+            self._renderer = Renderer(cfg.band_m, cfg.box_multiple, cfg.episode_days, human=self.render_mode == "human")
         frame = self._renderer.draw(np.asarray(self._history))
         return frame if self.render_mode == "rgb_array" else None
 

@@ -215,7 +215,7 @@ class OrbitKeepVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDA
         from orbit_gym.render import Renderer
 
         while len(self._renderers) < self.num_envs:
-            self._renderers.append(Renderer(self.config.band_m, self.config.box_multiple))
+            self._renderers.append(Renderer(self.config.band_m, self.config.box_multiple, self.config.episode_days))
         return tuple(r.draw(np.asarray(h)) for r, h in zip(self._renderers, self._histories, strict=True))
 
     def close_extras(self, **kwargs: Any) -> None:

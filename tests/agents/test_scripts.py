@@ -99,6 +99,18 @@ def test_evaluate_compares_a_run_and_controllers(run_dir: Path, tmp_path: Path) 
 
 
 @pytest.mark.slow
+def test_evaluate_writes_videos_of_chosen_episodes(run_dir: Path, tmp_path: Path) -> None:
+    out = tmp_path / "video"
+    done = _run([*EVALUATE, "--policy", str(run_dir), "--policy", "feedback", "--episodes", "2", "--video", "1",
+                 "--out", str(out)])  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    for name in ("ppo_episode1.mp4", "feedback_episode1.mp4"):
+        assert (out / name).stat().st_size > 10_000, name
+    refused = _run([*EVALUATE, "--policy", "feedback", "--episodes", "2", "--video", "2", "--out", str(tmp_path / "x")])
+    assert refused.returncode == 2 and "--video: episode 2 is not in 0..1" in refused.stderr
+
+
+@pytest.mark.slow
 def test_resume_continues_the_run(run_dir: Path, tmp_path: Path) -> None:
     import shutil
 

@@ -34,19 +34,44 @@ def test_render_without_mode_warns_and_returns_none() -> None:
         assert env.unwrapped.render() is None
 
 
-def test_human_mode_runs_headless() -> None:
+def test_human_mode_without_a_display_warns_once_and_runs() -> None:
     code = (
-        "import numpy as np, gymnasium as gym, orbit_gym\n"
+        "import warnings, numpy as np, gymnasium as gym, orbit_gym\n"
         "env = gym.make('OrbitKeep-v0', render_mode='human')\n"
-        "env.reset(seed=0)\n"
-        "for _ in range(3): env.step(np.zeros(3, dtype=np.float32))\n"
-        "env.close(); print('ok')"
+        "with warnings.catch_warnings(record=True) as caught:\n"
+        "    warnings.simplefilter('always')\n"
+        "    env.reset(seed=0)\n"
+        "    for _ in range(3): env.step(np.zeros(3, dtype=np.float32))\n"
+        "env.close(); print(sum('has no window' in str(w.message) for w in caught))"
     )
     env = {**os.environ, "MPLBACKEND": "Agg"}
-    command = [sys.executable, "-W", "error::UserWarning", "-c", code]
-    out = subprocess.run(command, capture_output=True, text=True, env=env)
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env)
     assert out.returncode == 0, out.stderr
-    assert out.stdout.strip() == "ok"
+    assert out.stdout.strip() == "1"  # once, not per frame
+
+
+def test_blitted_frames_equal_a_full_redraw() -> None:
+    """Each frame redraws only the moving artists on a saved background: it must look like a full redraw."""
+    env = make(render_mode="rgb_array")
+    env.reset(seed=1)
+    for _ in range(40):
+        env.step(np.array([0.0, 0.1, 0.0], dtype=np.float32))
+        blitted = env.render()
+    full = env.unwrapped._renderer.draw(np.asarray(env.unwrapped._history), redraw=True)
+    differ = np.any(blitted != full, axis=-1).mean()
+    assert differ < 0.002, differ  # only where a moving line crosses a legend
+
+
+def test_the_satellite_moves_on_the_orbit_panel() -> None:
+    env = make(render_mode="rgb_array")
+    env.reset(seed=0)
+    frames = []
+    for k in range(21):
+        env.step(np.zeros(3, dtype=np.float32))
+        if k in (10, 20):
+            frames.append(env.render())
+    orbit_panel = (slice(None), slice(0, 220))
+    assert np.any(frames[0][orbit_panel] != frames[1][orbit_panel], axis=-1).sum() > 200
 
 
 def test_record_video_writes_a_file(tmp_path: Path) -> None:
