@@ -1,5 +1,5 @@
-"""Frames of an OrbitKeep episode: the satellite on its orbit, the tracked error against the band, delta-v
-against drag.
+"""Frames of an OrbitKeep episode: the satellite on its orbit, its ground track over the coastlines, the
+tracked error against the band, delta-v against drag.
 
 matplotlib is imported here only, when an env first renders. `rgb_array`
 frames come from an off-screen Agg canvas (headless); `human` mode shows the
@@ -7,24 +7,44 @@ same figure in a window when matplotlib has an interactive backend, and
 warns once when it has none. Frames are blitted: the axes, the band, the
 legends are drawn once (again only when an axis range must grow) and each
 frame redraws only the moving artists on a copy of that background.
+
+The ground track's longitude takes Greenwich on the ECI x axis at reset
+(OrbitKeep-v0 has no calendar date) and the Earth turning at OMEGA_EARTH;
+the coastlines are Natural Earth's 1:110m countries (public domain,
+`orbit_gym/data/coastline.npz`, `orbit_gym/data/README.md`).
 """
 
 from __future__ import annotations
 
+import functools
+import itertools
 import warnings
 import weakref
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-from orbit_gym.physics import R_EARTH
+from orbit_gym.physics import OMEGA_EARTH, R_EARTH, geodetic
 
 # History columns (see OrbitKeepEnv._record).
 H_TIME, H_SMA, H_DV, H_DRAG_DV, H_POS = 0, 1, 2, 3, 4
 _NON_INTERACTIVE = ("agg", "pdf", "ps", "svg", "cairo", "template", "inline")
 TRAIL = 10
 """positions in the orbit panel's trail (one orbit of 10-minute decisions at 350 km)"""
+TRACK = 28
+"""positions in the ground track (three orbits)"""
+COASTLINE = Path(__file__).resolve().parent / "data" / "coastline.npz"
+
+
+@functools.cache
+def coastline_rings() -> list[NDArray[np.float64]]:
+    """Natural Earth's 1:110m country outlines as (n, 2) arrays of (longitude, latitude) [deg]."""
+    with np.load(COASTLINE) as d:
+        points = d["lonlat_centideg"].astype(np.float64) / 100.0
+        starts = [*d["ring_starts"].tolist(), len(points)]
+    return [points[a:b] for a, b in itertools.pairwise(starts)]
 
 
 class Renderer:
@@ -43,7 +63,7 @@ class Renderer:
         if human:
             import matplotlib.pyplot as plt
 
-            self._fig = plt.figure(figsize=(10, 3.2), dpi=dpi)
+            self._fig = plt.figure(figsize=(12.5, 3.2), dpi=dpi)
             # pyplot keeps every figure it made until plt.close, window or not: close it with the
             # renderer, and when an env is dropped without close().
             weakref.finalize(self, plt.close, self._fig)
@@ -62,12 +82,13 @@ class Renderer:
             from matplotlib.backends.backend_agg import FigureCanvasAgg
             from matplotlib.figure import Figure
 
-            self._fig = Figure(figsize=(10, 3.2), dpi=dpi)
+            self._fig = Figure(figsize=(12.5, 3.2), dpi=dpi)
             FigureCanvasAgg(self._fig)
-        orbit, error, dv = self._fig.subplots(1, 3, gridspec_kw={"width_ratios": [1, 1.6, 1.6]})
-        self._fig.subplots_adjust(left=0.02, right=0.98, bottom=0.17, top=0.88, wspace=0.25)
+        orbit, ground, error, dv = self._fig.subplots(1, 4, gridspec_kw={"width_ratios": [1, 1.9, 1.6, 1.6]})
+        self._fig.subplots_adjust(left=0.015, right=0.985, bottom=0.17, top=0.88, wspace=0.22)
         self._axes = (orbit, error, dv)
         self._static(orbit, error, dv)
+        self._static_ground(ground)
         blue, red = "tab:blue", "tab:red"
         self._trail = orbit.plot([], [], color=blue, lw=1.0, animated=True)[0]
         self._satellite = orbit.plot([], [], "o", color=red, ms=5, animated=True)[0]
@@ -75,7 +96,10 @@ class Renderer:
         self._error = error.plot([], [], color=blue, lw=1.2, label="tracked error", animated=True)[0]
         self._dv = dv.plot([], [], color="tab:orange", label="thrust delta-v", animated=True)[0]
         self._drag = dv.plot([], [], color="tab:gray", ls="--", label="drag delta-v", animated=True)[0]
-        self._moving = (self._trail, self._satellite, self._clock, self._error, self._dv, self._drag)
+        self._track = ground.plot([], [], color=blue, lw=1.0, animated=True)[0]
+        self._sub = ground.plot([], [], "o", color=red, ms=4, animated=True)[0]
+        self._moving = (self._trail, self._satellite, self._clock, self._track, self._sub, self._error, self._dv,
+                        self._drag)  # fmt: skip
         error.legend(loc="lower left", fontsize=7)
         dv.legend(loc="upper left", fontsize=8)
         self._limits: tuple[float, float, float] | None = None
@@ -97,6 +121,19 @@ class Renderer:
         error.set_title("tracked sma error [m]", fontsize=10)
         dv.set_xlabel("time [days]")
         dv.set_title("cumulative delta-v [m/s]", fontsize=10)
+
+    @staticmethod
+    def _static_ground(ground: Any) -> None:
+        from matplotlib.collections import LineCollection
+
+        ground.add_collection(LineCollection(coastline_rings(), colors="0.45", linewidths=0.5))
+        ground.set_xlim(-180.0, 180.0)
+        ground.set_ylim(-90.0, 90.0)
+        ground.set_aspect("equal")
+        ground.set_xticks([-180, -90, 0, 90, 180])
+        ground.set_yticks([-60, 0, 60])
+        ground.tick_params(labelsize=7)
+        ground.set_title("ground track", fontsize=10)
 
     def draw(self, history: NDArray[np.float64], *, redraw: bool = False) -> NDArray[np.uint8]:
         """Draw `history` (steps x columns); returns the frame (H x W x 3, uint8). `redraw` redraws the
@@ -128,6 +165,9 @@ class Renderer:
         self._trail.set_data(trail[:, 0], trail[:, 1])
         self._satellite.set_data(trail[-1:, 0], trail[-1:, 1])
         self._clock.set_text(f"day {days[-1]:.2f}")
+        lon, lat = _ground_track(history[-TRACK:, H_POS : H_POS + 3], history[-TRACK:, H_TIME])
+        self._track.set_data(lon, lat)
+        self._sub.set_data(lon[-1:], lat[-1:])
         self._error.set_data(days, history[:, H_SMA])
         self._dv.set_data(days, history[:, H_DV])
         self._drag.set_data(days, history[:, H_DRAG_DV])
@@ -144,6 +184,19 @@ class Renderer:
 
             plt.close(self._fig)
             self._pyplot = False
+
+
+def _ground_track(r_eci: NDArray[np.float64], t: NDArray[np.float64]) -> tuple[NDArray[np.float64], ...]:
+    """(longitude, latitude) [deg] under ECI positions r [m] at times t [s] after reset (Greenwich on x at 0);
+    NaN breaks the line where it crosses the antimeridian."""
+    angle = OMEGA_EARTH * t
+    c, s = np.cos(angle), np.sin(angle)
+    x, y = c * r_eci[:, 0] + s * r_eci[:, 1], -s * r_eci[:, 0] + c * r_eci[:, 1]
+    lat, _, _ = geodetic(np.stack([x, y, r_eci[:, 2]], axis=1))
+    lon = np.degrees(np.arctan2(y, x))
+    lat = np.degrees(np.asarray(lat, dtype=np.float64))
+    jump = np.nonzero(np.abs(np.diff(lon)) > 180.0)[0] + 1
+    return np.insert(lon, jump, np.nan), np.insert(lat, jump, np.nan)
 
 
 def _grown(limit: float, value: float) -> float:

@@ -70,8 +70,23 @@ def test_the_satellite_moves_on_the_orbit_panel() -> None:
         env.step(np.zeros(3, dtype=np.float32))
         if k in (10, 20):
             frames.append(env.render())
-    orbit_panel = (slice(None), slice(0, 220))
-    assert np.any(frames[0][orbit_panel] != frames[1][orbit_panel], axis=-1).sum() > 200
+    for panel in (slice(0, 150), slice(190, 460)):  # the orbit and the ground track
+        assert np.any(frames[0][:, panel] != frames[1][:, panel], axis=-1).sum() > 100, panel
+
+
+def test_the_ground_track_follows_the_turning_earth() -> None:
+    from orbit_gym.physics import OMEGA_EARTH, R_EARTH
+    from orbit_gym.render import _ground_track, coastline_rings
+
+    r = np.array([[R_EARTH + 350e3, 0.0, 0.0]] * 2)
+    t = np.array([0.0, 3600.0])
+    lon, lat = _ground_track(r, t)
+    assert lon[0] == pytest.approx(0.0) and lat[0] == pytest.approx(0.0, abs=1e-9)
+    assert lon[1] == pytest.approx(-np.degrees(OMEGA_EARTH * 3600.0))  # a fixed ECI point drifts west
+    rings = coastline_rings()
+    points = np.concatenate(rings)
+    assert len(rings) == 288 and np.abs(points[:, 0]).max() <= 180.0 and np.abs(points[:, 1]).max() <= 90.0
+    assert points[:, 1].min() < -80.0 and points[:, 1].max() > 80.0  # Antarctica to the Arctic islands
 
 
 def test_record_video_writes_a_file(tmp_path: Path) -> None:
