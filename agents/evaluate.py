@@ -6,7 +6,8 @@
 (its model.zip), or a model file: model.zip, best_model.zip, a checkpoint
 (checkpoints/ppo_<n>_steps.zip) or an rl_zoo3 run's model. Each model runs
 with its own normalisation statistics, frozen (agents/runs.py pairs them:
-vecnormalize.pkl, best_vecnormalize.pkl, the checkpoint's own file).
+vecnormalize.pkl, best_vecnormalize.pkl, the checkpoint's own file), or
+with the file named after `::` (`--policy MODEL.zip::STATS.pkl`).
 
 Each trained policy is evaluated in the env it was trained for (the env
 kwargs in its run's config.yml); the controllers in that env too when all
@@ -60,7 +61,8 @@ def load_policy(spec: str, n_envs: int, override: dict[str, Any] | None, notes: 
     """A controller by name, or a trained PPO model (run folder or model file) with its own statistics."""
     if spec in CONTROLLERS:
         return Policy(spec, CONTROLLERS[spec]())
-    path = Path(spec)
+    spec_model, _, spec_stats = spec.partition("::")  # MODEL.zip::STATS.pkl names the statistics explicitly
+    path = Path(spec_model)
     if path.is_dir():
         model_file = path / MODEL
     elif path.suffix == ".zip" or path.exists():
@@ -70,7 +72,7 @@ def load_policy(spec: str, n_envs: int, override: dict[str, Any] | None, notes: 
         raise InputError(f"--policy {spec!r}: not a controller ({names}), a run folder or a model .zip")
     if not model_file.is_file():
         raise InputError(f"--policy {spec!r}: model file {model_file} not found")
-    stats = stats_for(model_file)
+    stats = Path(spec_stats) if spec_stats else stats_for(model_file)
     if not stats.is_file():
         raise InputError(f"--policy {spec!r}: {stats} not found (a trained model needs its normalisation statistics)")
     if stats.name == "vecnormalize.pkl" and model_file.name == "best_model.zip":
@@ -253,7 +255,12 @@ def _held(x: np.ndarray) -> np.ndarray:
 
 def parse_args(argv: list[str] | None) -> Any:
     p = Parser(__doc__)
-    p.add_argument("--policy", action="append", required=True, help="noop | deadband | feedback | RUN_DIR | MODEL.zip")
+    p.add_argument(
+        "--policy",
+        action="append",
+        required=True,
+        help="noop | deadband | feedback | RUN_DIR | MODEL.zip | MODEL.zip::STATS.pkl",
+    )
     p.add_argument("--episodes", type=positive, default=20)
     p.add_argument("--seed", type=int, default=1000, help="episode k uses seed + k")
     p.add_argument("--out", type=Path, default=Path("eval"))

@@ -158,6 +158,10 @@ def test_evaluate_pairs_each_model_with_its_own_statistics(run_dir: Path, tmp_pa
     shutil.copy(checkpoint, lonely / checkpoint.name)
     refused = _run([*EVALUATE, "--policy", str(lonely / checkpoint.name), "--out", str(tmp_path / "e2")])
     assert refused.returncode == 2 and "ppo_vecnormalize_4096_steps.pkl not found" in refused.stderr
+    shutil.copy(run_dir / "checkpoints" / "ppo_vecnormalize_4096_steps.pkl", lonely / "its_stats.pkl")
+    named = _run([*EVALUATE, "--policy", f"{lonely / checkpoint.name}::{lonely / 'its_stats.pkl'}", "--episodes", "1",
+                  "--out", str(tmp_path / "e3")])  # fmt: skip
+    assert named.returncode == 0, named.stderr
 
 
 @pytest.mark.slow
@@ -228,8 +232,13 @@ def test_evaluate_refuses_bad_output_and_env_kwargs(tmp_path: Path) -> None:
     afile.write_text("")
     done = _run([*EVALUATE, "--policy", "noop", "--out", str(afile)])
     assert done.returncode == 2 and "--out:" in done.stderr and "is a file" in done.stderr
-    for bad, message in (("{oops", "not JSON"), ('{"band_m": -3}', "band_m")):
-        done = _run([*EVALUATE, "--policy", "noop", "--env-kwargs", bad, "--out", str(tmp_path / "e")])
+    for flag, bad, message in (
+        ("--env-kwargs", "{oops", "not JSON"),
+        ("--env-kwargs", '{"band_m": -3}', "band_m"),
+        ("--episodes", "0", "--episodes: must be an integer >= 1"),
+        ("--seed", "x", "--seed"),
+    ):
+        done = _run([*EVALUATE, "--policy", "noop", flag, bad, "--out", str(tmp_path / "e")])
         assert done.returncode == 2 and message in done.stderr and len(done.stderr.strip().splitlines()) == 1
     assert not (tmp_path / "e").exists()
 

@@ -22,6 +22,9 @@ def test_gymnasium_check_env_passes_without_warnings() -> None:
     for render_mode in (None, "rgb_array"):
         with warnings.catch_warnings():
             warnings.simplefilter("error")
+            # check_env also makes the env in "human" mode; this machine has no display, which that mode
+            # rightly warns about (tests/envs/test_orbit_keep_render.py). Every other warning is an error.
+            warnings.filterwarnings("ignore", message="render_mode='human': matplotlib's backend")
             check_env(make(render_mode=render_mode).unwrapped)
 
 
