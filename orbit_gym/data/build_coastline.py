@@ -74,7 +74,13 @@ def main(argv: list[str] | None = None) -> int:
         parser.error("give a shapefile or --download")
     rings = read_rings(data)
     tmp = args.out.with_suffix(".tmp.npz")
-    np.savez_compressed(tmp, **pack(rings), source=f"Natural Earth 1:110m admin-0 countries ({source}); public domain")
+    packed = pack(rings)
+    np.savez_compressed(
+        tmp,
+        lonlat_centideg=packed["lonlat_centideg"],
+        ring_starts=packed["ring_starts"],
+        source=np.array(f"Natural Earth 1:110m admin-0 countries ({source}); public domain"),
+    )
     tmp.replace(args.out)
     print(f"wrote {args.out}: {len(rings)} rings, {args.out.stat().st_size / 1e3:.1f} kB", file=sys.stderr)
     return 0
