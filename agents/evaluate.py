@@ -40,8 +40,6 @@ from runs import MODEL, Parser, UserError, check_env_kwargs, env_kwargs_arg, pos
 from orbit_gym.controllers import CONTROLLERS
 from orbit_gym.envs import OrbitKeepVectorEnv
 
-InputError = UserError
-
 
 @dataclass
 class Policy:
@@ -69,12 +67,12 @@ def load_policy(spec: str, n_envs: int, override: dict[str, Any] | None, notes: 
         model_file = path
     else:
         names = ", ".join(CONTROLLERS)
-        raise InputError(f"--policy {spec!r}: not a controller ({names}), a run folder or a model .zip")
+        raise UserError(f"--policy {spec!r}: not a controller ({names}), a run folder or a model .zip")
     if not model_file.is_file():
-        raise InputError(f"--policy {spec!r}: model file {model_file} not found")
+        raise UserError(f"--policy {spec!r}: model file {model_file} not found")
     stats = Path(spec_stats) if spec_stats else stats_for(model_file)
     if not stats.is_file():
-        raise InputError(f"--policy {spec!r}: {stats} not found (a trained model needs its normalisation statistics)")
+        raise UserError(f"--policy {spec!r}: {stats} not found (a trained model needs its normalisation statistics)")
     if stats.name == "vecnormalize.pkl" and model_file.name == "best_model.zip":
         notes.append(f"{spec}: rl_zoo3 keeps only the final statistics; {model_file} runs with {stats}")
     config = run_config(model_file)
@@ -92,13 +90,13 @@ def load_policy(spec: str, n_envs: int, override: dict[str, Any] | None, notes: 
     try:
         model = PPO.load(str(model_file), device="cpu")
     except Exception as exc:  # zipfile.BadZipFile, pickle errors, ...: all mean the same to the user
-        raise InputError(f"--policy {spec!r}: cannot load model {model_file}: {exc}") from None
+        raise UserError(f"--policy {spec!r}: cannot load model {model_file}: {exc}") from None
     try:
         normalizer = VecNormalize.load(str(stats), OrbitKeepSB3VecEnv(n_envs, **env_kwargs))
     except Exception as exc:
-        raise InputError(f"--policy {spec!r}: cannot load {stats}: {exc}") from None
+        raise UserError(f"--policy {spec!r}: cannot load {stats}: {exc}") from None
     if normalizer.obs_rms.mean.shape != model.observation_space.shape:
-        raise InputError(f"--policy {spec!r}: {stats} holds statistics of another observation space")
+        raise UserError(f"--policy {spec!r}: {stats} holds statistics of another observation space")
     normalizer.training = False
     normalizer.norm_reward = False
     name = path.name if path.is_dir() else (model_file.parent.name if model_file.name == MODEL else model_file.stem)
@@ -172,7 +170,14 @@ def run_episodes(policy: Policy, episodes: int, seed: int, env_kwargs: dict[str,
         "dt": env.config.decision_interval_s,
     }
     box = env.config.box_multiple * env.config.band_m
-    return {"summary": summary, "episodes": per_episode, "series": series, "band_m": env.config.band_m, "box_m": box}
+    return {
+        "summary": summary,
+        "episodes": per_episode,
+        "series": series,
+        "band_m": env.config.band_m,
+        "box_m": box,
+        "max_steps": steps,
+    }
 
 
 def markdown_table(results: dict[str, dict[str, Any]], episodes: int, seed: int) -> str:
@@ -224,14 +229,14 @@ def plot(name: str, result: dict[str, Any], path: Path) -> None:
     fig.savefig(path)
 
 
-def record_video(policy: Policy, seed: int, env_kwargs: dict[str, Any], path: Path) -> int:
-    """An mp4 of one episode (the scenario of `seed`, as in the evaluation) at 30 frames a second; its frames."""
+def record_video(policy: Policy, seed: int, env_kwargs: dict[str, Any], steps: int, path: Path) -> int:
+    """An mp4 of one episode of at most `steps` (the scenario of `seed`, as in the evaluation) at 30 frames a
+    second; returns its frame count."""
     from moviepy.video.io.ImageSequenceClip import ImageSequenceClip
 
     from orbit_gym.envs import OrbitKeepEnv
 
     env = OrbitKeepEnv(render_mode="rgb_array", **env_kwargs)
-    steps = OrbitKeepVectorEnv(1, **env_kwargs).max_episode_steps
     obs, _ = env.reset(seed=seed)
     frames = [env.render()]
     for _ in range(steps):
@@ -281,17 +286,17 @@ def main(argv: list[str] | None = None) -> int:
     notes: list[str] = []
     try:
         if args.out.exists() and not args.out.is_dir():
-            raise InputError(f"--out: {args.out} is a file, not a folder")
+            raise UserError(f"--out: {args.out} is a file, not a folder")
         if args.env_kwargs is not None:
             check_env_kwargs(args.env_kwargs)
         for k in args.video:
             if not 0 <= k < args.episodes:
-                raise InputError(f"--video: episode {k} is not in 0..{args.episodes - 1} (--episodes {args.episodes})")
+                raise UserError(f"--video: episode {k} is not in 0..{args.episodes - 1} (--episodes {args.episodes})")
         policies = [load_policy(spec, args.episodes, args.env_kwargs, notes) for spec in args.policy]
         names = [p.name for p in policies]
         if len(set(names)) != len(names):
-            raise InputError(f"--policy: two policies share a name ({names}); rename a run folder")
-    except InputError as exc:
+            raise UserError(f"--policy: two policies share a name ({names}); rename a run folder")
+    except UserError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     trained = [p.env_kwargs for p in policies if p.env_kwargs is not None]
@@ -335,7 +340,8 @@ def main(argv: list[str] | None = None) -> int:
             plot(name, r, staging / f"{name}.png")
         for p in policies:
             for k in sorted(set(args.video)):
-                record_video(p, args.seed + k, p.env_kwargs or {}, staging / f"{p.name}_episode{k}.mp4")
+                steps = results[p.name]["max_steps"]
+                record_video(p, args.seed + k, p.env_kwargs or {}, steps, staging / f"{p.name}_episode{k}.mp4")
                 report["files"].append(f"{p.name}_episode{k}.mp4")
         (staging / "metrics.json").write_text(json.dumps(report, indent=2))
         args.out.mkdir(exist_ok=True)

@@ -20,17 +20,16 @@ class EpisodeMetrics(BaseCallback):
     def __init__(self) -> None:
         super().__init__()
         self.episodes: deque[dict[str, float]] = deque(maxlen=100)
-        self._in_band: np.ndarray | None = None
-        self._steps: np.ndarray | None = None
+        self._in_band = self._steps = np.zeros(0)
         self.started = time.time()
+
+    def _on_training_start(self) -> None:
+        self._in_band = np.zeros(self.training_env.num_envs)
+        self._steps = np.zeros(self.training_env.num_envs)
 
     def _on_step(self) -> bool:
         infos = self.locals["infos"]
         dones = self.locals["dones"]
-        if self._in_band is None:
-            self._in_band = np.zeros(len(infos))
-            self._steps = np.zeros(len(infos))
-        assert self._steps is not None
         for i, info in enumerate(infos):
             self._in_band[i] += float(info.get("in_band", 0.0))
             self._steps[i] += 1

@@ -314,6 +314,16 @@ def _day_of_year(t: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[n
     return (t - jan1) / DAY, ut
 
 
+def _clamped(
+    shape: tuple[int, ...], f107: Any, f107a: Any, ap: Any
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """(F10.7, F10.7a, Ap) broadcast to `shape` and clamped to the fitted domain (F10.7 within DF_MAX of F10.7a)."""
+    fa = np.clip(np.broadcast_to(np.asarray(f107a, dtype=np.float64), shape), F107_MIN, F107_MAX)
+    f = np.clip(np.broadcast_to(np.asarray(f107, dtype=np.float64), shape), F107_MIN, F107_MAX)
+    a = np.clip(np.broadcast_to(np.asarray(ap, dtype=np.float64), shape), 0.0, AP_MAX)
+    return np.clip(f, fa - DF_MAX, fa + DF_MAX), fa, a
+
+
 def _fixed_index(name: str, value: Any, low: float, high: float) -> float:
     if isinstance(value, bool) or not isinstance(value, int | float | np.integer | np.floating):
         raise ValueError(f"{name}: must be a number in [{low:g}, {high:g}] (got {value!r})")
@@ -406,10 +416,7 @@ class NRLMSISTable:
                 out.append(np.full(ts.shape, fixed))
             else:
                 out.append(np.interp(x - shift, days, getattr(hist, series)))
-        f, fa, ap = out
-        fa = np.clip(fa, F107_MIN, F107_MAX)
-        f = np.clip(np.clip(f, F107_MIN, F107_MAX), fa - DF_MAX, fa + DF_MAX)
-        return f, fa, np.clip(ap, 0.0, AP_MAX)
+        return _clamped(ts.shape, *out)
 
     def coefficient_rows(self, t: Any, f107: Any = None, f107a: Any = None, ap: Any = None) -> NDArray[np.float64]:
         """Rows (n, ROW_LENGTH) for `msis_density` at times `t` [s since J2000]: the coefficients of the spatial
@@ -418,14 +425,8 @@ class NRLMSISTable:
         Indices from `indices` unless given (arrays broadcast to t, clamped to the fitted domain). `scale` is
         not in the rows: the kernels multiply by it."""
         ts = np.atleast_1d(np.asarray(t, dtype=np.float64))
-        f, fa, a = self.indices(ts) if f107 is None and f107a is None and ap is None else (f107, f107a, ap)
-        fa = np.clip(np.broadcast_to(np.asarray(fa, dtype=np.float64), ts.shape), F107_MIN, F107_MAX)
-        f = np.clip(
-            np.clip(np.broadcast_to(np.asarray(f, dtype=np.float64), ts.shape), F107_MIN, F107_MAX),
-            fa - DF_MAX,
-            fa + DF_MAX,
-        )
-        a = np.clip(np.broadcast_to(np.asarray(a, dtype=np.float64), ts.shape), 0.0, AP_MAX)
+        given = f107 is not None or f107a is not None or ap is not None
+        f, fa, a = _clamped(ts.shape, f107, f107a, ap) if given else self.indices(ts)
         doy, ut = _day_of_year(ts)
         data = _load()
         # parameter-major coefficients: coef[:, i, j] = sum_q Q_q W[j, q, i]

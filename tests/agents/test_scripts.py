@@ -173,22 +173,6 @@ def test_a_short_run_still_evaluates_and_checkpoints(tmp_path: Path) -> None:
     assert (out / "evaluations.npz").is_file() and list((out / "checkpoints").glob("*.zip"))
 
 
-@pytest.mark.slow
-def test_sigterm_saves_like_ctrl_c(tmp_path: Path) -> None:
-    out = tmp_path / "terminated"
-    proc = subprocess.Popen([*TRAIN, "--out", str(out), "--total-timesteps", "10000000", *SMALL], cwd=ROOT,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)  # fmt: skip
-    deadline = time.time() + 120
-    while not list((out / "checkpoints").glob("*.zip")) and time.time() < deadline:
-        time.sleep(0.2)
-    proc.send_signal(signal.SIGTERM)
-    stdout, stderr = proc.communicate(timeout=120)
-    assert proc.returncode == 143, stderr
-    assert (
-        "terminated (SIGTERM) at" in stdout and (out / "model.zip").is_file() and (out / "vecnormalize.pkl").is_file()
-    )
-
-
 @pytest.mark.parametrize(
     "args",
     [
@@ -244,17 +228,22 @@ def test_evaluate_refuses_bad_output_and_env_kwargs(tmp_path: Path) -> None:
 
 
 @pytest.mark.slow
-def test_ctrl_c_saves_a_checkpoint(tmp_path: Path) -> None:
-    out = tmp_path / "interrupted"
+@pytest.mark.parametrize(
+    ("stop", "status", "message"),
+    [(signal.SIGINT, 130, "interrupted at"), (signal.SIGTERM, 143, "terminated (SIGTERM) at")],
+    ids=["ctrl-c", "sigterm"],
+)
+def test_ctrl_c_and_sigterm_save_the_run(tmp_path: Path, stop: signal.Signals, status: int, message: str) -> None:
+    out = tmp_path / "stopped"
     proc = subprocess.Popen([*TRAIN, "--out", str(out), "--total-timesteps", "10000000", *SMALL], cwd=ROOT,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)  # fmt: skip
     deadline = time.time() + 120
     while not list((out / "checkpoints").glob("*.zip")) and time.time() < deadline:  # learning is under way
         time.sleep(0.2)
-    proc.send_signal(signal.SIGINT)
+    proc.send_signal(stop)
     stdout, stderr = proc.communicate(timeout=120)
-    assert proc.returncode == 130, stderr
-    assert "interrupted at" in stdout and (out / "model.zip").is_file() and (out / "vecnormalize.pkl").is_file()
+    assert proc.returncode == status, stderr
+    assert message in stdout and (out / "model.zip").is_file() and (out / "vecnormalize.pkl").is_file()
 
 
 def _files(folder: Path, *names: str) -> Path:
