@@ -38,7 +38,7 @@ import numpy as np
 from runs import MODEL, Parser, UserError, check_env_kwargs, env_kwargs_arg, positive, run_config, stats_for
 
 from orbit_gym.controllers import CONTROLLERS
-from orbit_gym.envs import OrbitKeepVectorEnv
+from orbit_gym.envs import vector_env_class
 
 
 @dataclass
@@ -103,11 +103,23 @@ def load_policy(spec: str, n_envs: int, override: dict[str, Any] | None, notes: 
     return Policy(name, model, normalizer, env_kwargs)
 
 
-def run_episodes(policy: Policy, episodes: int, seed: int, env_kwargs: dict[str, Any]) -> dict[str, Any]:
-    """One episode per sub-env of a vector env; sub-env k starts from the scenario of seed + k."""
-    env = OrbitKeepVectorEnv(episodes, **env_kwargs)
+def run_episodes(
+    policy: Policy,
+    episodes: int,
+    seed: int,
+    env_kwargs: dict[str, Any],
+    env_id: str = "OrbitKeep-v0",
+    options: dict[str, Any] | None = None,
+) -> dict[str, Any]:
+    """One episode per sub-env of a vector env; sub-env k starts from the scenario of seed + k (`options` pin
+    scenario values of every episode, e.g. a start date)."""
+    env = vector_env_class(env_id)(episodes, **env_kwargs)
     steps = env.max_episode_steps
-    obs, info = env.reset(seed=seed)
+    obs, info = env.reset(seed=seed, options=options)
+    slot_task = "slot_error_m" in info
+    last = slice(9, 12) if slot_task else slice(7, 10)  # the last applied thrust's entries
+    slot_errors = np.full((steps, episodes), np.nan)
+    rewards_sum = {k: np.zeros(episodes) for k in env.task.reward_keys}
     scenario = {"density_scale": info["density_scale"].tolist(), "initial_sma_error_m": info["sma_error_m"].tolist()}
     alive = np.ones(episodes, dtype=bool)
     returns = np.zeros(episodes)
@@ -123,7 +135,11 @@ def run_episodes(policy: Policy, episodes: int, seed: int, env_kwargs: dict[str,
         obs, rewards, terminated, truncated, info = env.step(policy.act(obs))
         returns += np.where(alive, rewards, 0.0)
         errors[t] = np.where(alive, info["sma_error_m"], np.nan)
-        thrust[t] = np.where(alive[:, None], obs[:, 7:10], np.nan)  # an ended episode's line stops
+        if slot_task:
+            slot_errors[t] = np.where(alive, info["slot_error_m"], np.nan)
+        for k, total in rewards_sum.items():
+            total += np.where(alive, info[k], 0.0)
+        thrust[t] = np.where(alive[:, None], obs[:, last], np.nan)  # an ended episode's line stops
         dv[t] = np.where(alive, info["delta_v_mps"], np.nan)
         drag_dv[t] = np.where(alive, info["drag_delta_v_mps"], np.nan)
         propellant = np.where(alive, info["propellant_kg"], propellant)
@@ -137,6 +153,10 @@ def run_episodes(policy: Policy, episodes: int, seed: int, env_kwargs: dict[str,
     in_band = np.nansum(np.abs(errors) <= env.config.band_m, axis=0) / steps  # steps after an early end count as out
     with np.errstate(divide="ignore", invalid="ignore"):
         efficiency = np.where(spent > 0, taken / spent, np.nan)
+    # the physical optimum: in band (window) every step, centred, giving back exactly drag's delta-v
+    cfg = env.config
+    dv_scale = cfg.max_thrust_n / cfg.wet_mass_kg * cfg.decision_interval_s
+    bound = steps * cfg.reward_in_band - cfg.reward_propellant * taken / dv_scale
     per_episode = {
         "seed": [seed + k for k in range(episodes)],
         **scenario,
@@ -149,7 +169,13 @@ def run_episodes(policy: Policy, episodes: int, seed: int, env_kwargs: dict[str,
         "delta_v_efficiency": [None if math.isnan(x) else x for x in efficiency.tolist()],
         "propellant_used_kg": (propellant0 - propellant).tolist(),
         "ended_early": ended_early.tolist(),
+        "return_bound": bound.tolist(),
+        **{f"sum_{k}": v.tolist() for k, v in rewards_sum.items()},
     }
+    if slot_task:
+        window = env.config.window_m  # type: ignore[attr-defined]
+        per_episode["time_in_window"] = (np.nansum(np.abs(slot_errors) <= window, axis=0) / steps).tolist()
+        per_episode["rms_slot_error_m"] = np.sqrt(np.nanmean(slot_errors**2, axis=0)).tolist()
     summary = {
         "return_mean": float(returns.mean()),
         "return_std": float(returns.std()),
@@ -161,7 +187,11 @@ def run_episodes(policy: Policy, episodes: int, seed: int, env_kwargs: dict[str,
         "delta_v_efficiency": None if spent.sum() == 0 else float(taken.sum() / spent.sum()),
         "propellant_used_kg": float(np.mean(per_episode["propellant_used_kg"])),
         "episodes_ended_early": int(ended_early.sum()),
+        "return_bound_mean": float(bound.mean()),
     }
+    if slot_task:
+        summary["time_in_window"] = float(np.mean(per_episode["time_in_window"]))
+        summary["rms_slot_error_m"] = float(np.mean(per_episode["rms_slot_error_m"]))
     series = {
         "errors": errors[:ran],
         "thrust": thrust[:ran],

@@ -1,4 +1,4 @@
-"""Fuzz OrbitKeep-v0 over its whole documented parameter space for 10^6 steps (a script, not a test).
+"""Fuzz every task over its whole documented parameter space for 10^6 steps (a script, not a test).
 
     .venv/bin/python benchmarks/fuzz_env.py [--steps 1000000] [--seed 0]
 
@@ -6,7 +6,8 @@ The contract and the strategies are tests/envs/fuzzing.py's (the CI fuzz test
 runs them for a few seconds): kwargs over every parameter's documented range,
 reset options inside and outside theirs, actions inside and far outside
 [-1, 1] and now and then NaN, a string or a complex number; single env
-through gym.make, native vector env of 3, and of 64 on the parallel kernel.
+through gym.make, native vector env of 3, and of 64 on the parallel kernel, and
+OrbitKeepRealistic-v0 and SlotKeep-v0 through gym.make (the kwargs over their defaults).
 Every observation, reward and info value must be finite and every
 observation inside its space on every step; the only exceptions allowed are
 ValueErrors naming the input. Hypothesis draws at random here (seeded by
@@ -30,11 +31,11 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # the repository r
 
 from tests.envs.fuzzing import env_kwargs, fuzz, reset_options
 
-BUDGET = {"single": 6_000, "vector3": 20_000, "vector64": 60_000}
+BUDGET = {"single": 6_000, "vector3": 20_000, "vector64": 60_000, "realistic": 6_000, "slot": 6_000}
 """Satellite-substeps of work per configuration (a configuration with more substeps takes fewer steps)."""
 
 
-KINDS = ("single", "vector3", "single", "vector64")
+KINDS = ("single", "vector3", "single", "vector64", "realistic", "slot")
 """Env kinds, one per round in turn (hypothesis would favour the first of a sampled_from)."""
 
 

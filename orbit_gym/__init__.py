@@ -10,7 +10,7 @@ load on small machines).
 
 from __future__ import annotations
 
-from ._registration import ENV_ID, register_when_gymnasium_loads
+from ._registration import ENV_ID, ENV_IDS, register_when_gymnasium_loads
 from ._threading import configure_numba_threading
 
 __version__ = "0.1.0"
@@ -18,4 +18,4 @@ __version__ = "0.1.0"
 configure_numba_threading()
 register_when_gymnasium_loads()
 
-__all__ = ["ENV_ID", "__version__"]
+__all__ = ["ENV_ID", "ENV_IDS", "__version__"]

@@ -18,21 +18,25 @@ from types import ModuleType
 from typing import Any
 
 ENV_ID = "OrbitKeep-v0"
+ENV_IDS = ("OrbitKeep-v0", "OrbitKeepRealistic-v0", "SlotKeep-v0")
 MAX_EPISODE_STEPS = 1440
-"""10 days of 10-minute decisions (the defaults of OrbitKeepConfig)."""
+"""10 days of 10-minute decisions (the defaults): each env truncates itself at its episode_days, so the
+registry holds no TimeLimit (one source of the horizon, however the env is built)."""
+
+_ENTRY_POINTS = {
+    "OrbitKeep-v0": ("orbit_keep:OrbitKeepEnv", "orbit_keep_vector:OrbitKeepVectorEnv"),
+    "OrbitKeepRealistic-v0": ("realistic:OrbitKeepRealisticEnv", "realistic:OrbitKeepRealisticVectorEnv"),
+    "SlotKeep-v0": ("slot_keep:SlotKeepEnv", "slot_keep:SlotKeepVectorEnv"),
+}
 
 
 def register_envs() -> None:
-    """Register OrbitKeep-v0 (idempotent)."""
+    """Register every task (idempotent): one line each."""
     from gymnasium.envs.registration import register, registry
 
-    if ENV_ID not in registry:
-        register(
-            id=ENV_ID,
-            entry_point="orbit_gym.envs.orbit_keep:OrbitKeepEnv",
-            vector_entry_point="orbit_gym.envs.orbit_keep_vector:OrbitKeepVectorEnv",
-            max_episode_steps=MAX_EPISODE_STEPS,
-        )
+    for env_id, (single, vector) in _ENTRY_POINTS.items():
+        if env_id not in registry:
+            register(id=env_id, entry_point=f"orbit_gym.envs.{single}", vector_entry_point=f"orbit_gym.envs.{vector}")
 
 
 class _Loader(importlib.abc.Loader):

@@ -5,11 +5,14 @@ to them too) and follow Stable-Baselines3's policy interface,
 `predict(obs, state=None, episode_start=None, deterministic=True) -> (action, state)`,
 so one evaluation path serves every policy and
 `stable_baselines3.common.evaluation.evaluate_policy` accepts them. Batched
-observations (n, 10) give batched actions (n, 3).
+observations (n, k) give batched actions (n, 3).
 
-Observation entries used (see OrbitKeepEnv): 0 tracked sma error [band],
-1 its change over the last step [sma gain of a full-thrust step], 8 the
-along-track thrust applied in the last step [fraction of the maximum].
+The band laws (`NoOp`, `Deadband`, `Feedback`) read the band tasks' entries
+(OrbitKeep-v0, OrbitKeepRealistic-v0: the first ten): 0 tracked sma error
+[band], 1 its change over the last step [sma gain of a full-thrust step], 8
+the along-track thrust applied in the last step [fraction of the maximum].
+`SlotDeadband` reads SlotKeep-v0's. They take the observation at face value:
+under navigation error they see noise (the realistic tasks' point).
 """
 
 from __future__ import annotations
@@ -20,16 +23,22 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from orbit_gym.envs.kernel import O_LAST, O_RATE, O_SMA
+from orbit_gym.envs.tasks import band, slot
 
+O_LAST, O_RATE, O_SMA = band.O_LAST, band.O_RATE, band.O_SMA
 _T = O_LAST + 1  # along-track entry of the last applied thrust
 
 
 class Controller:
     """Base: maps observations to RTN thrust commands, memoryless (state passes through)."""
 
+    obs_size = band.N_OBS
+    """the observation entries the law reads (the task's first ones)"""
+    tasks: tuple[str, ...] = ("OrbitKeep-v0", "OrbitKeepRealistic-v0")
+    """the task ids whose observation the law reads"""
+
     def command(self, obs: NDArray[np.float32]) -> NDArray[np.float32]:
-        """Actions (n, 3) for observations (n, 10)."""
+        """Actions (n, 3) for observations (n, k), k >= obs_size."""
         raise NotImplementedError
 
     def predict(
@@ -40,14 +49,18 @@ class Controller:
         deterministic: bool = True,
     ) -> tuple[NDArray[np.float32], Any]:
         obs = np.asarray(observation, dtype=np.float32)
-        if obs.ndim not in (1, 2) or obs.shape[-1] != 10:
-            raise ValueError(f"observation: expected shape (10,) or (n, 10), got {obs.shape}")
+        if obs.ndim not in (1, 2) or obs.shape[-1] < self.obs_size:
+            k = self.obs_size
+            raise ValueError(f"observation: expected shape (k,) or (n, k) with k >= {k}, got {obs.shape}")
         actions = self.command(np.atleast_2d(obs)).astype(np.float32)
         return (actions[0] if obs.ndim == 1 else actions), state
 
 
 class NoOp(Controller):
     """Never thrusts: what drag does alone."""
+
+    obs_size = 1
+    tasks = ("OrbitKeep-v0", "OrbitKeepRealistic-v0", "SlotKeep-v0")
 
     def command(self, obs: NDArray[np.float32]) -> NDArray[np.float32]:
         return np.zeros((obs.shape[0], 3), dtype=np.float32)
@@ -100,7 +113,53 @@ class Feedback(Controller):
         return actions
 
 
-CONTROLLERS: dict[str, type[Controller]] = {"noop": NoOp, "deadband": Deadband, "feedback": Feedback}
+@dataclass
+class SlotDeadband(Controller):
+    """Slot keeping with the sma as inner loop: prograde pulses hold the sma error that drifts the slot back.
+
+    The slot error s drifts at ds/dt = -(3/2) n da (Kepler's third law). The law asks for the sma error
+    `slot_gain` * s / window [bands] that brings the slot back in a time tau (slot_gain = window /
+    (1.5 n tau band): 0.5 is tau ~ 3 h at 300 km with a 10 km window and a 1 km band), and holds it by
+    Deadband's hysteresis: burn `thrust` along track when the sma falls `low` below the goal, stop `high`
+    above it (whether it burns is read from the last applied thrust). Pulses at `thrust` >= the minimum
+    throttle keep it working where a continuous law's small commands would be cut off. The phase
+    drift-parabola / dead-band strategy of ground-track keeping (Vallado, Fundamentals of Astrodynamics,
+    Sec. 11.5) with the sma goal set by the phase. (The per-step slot drift would measure the sma through the
+    along-track position, but it carries the once-an-orbit libration of any eccentricity the pulses
+    excite: a law that reacts to it each step ratchets the orbit up.) Defaults: a 9-point search on
+    training seeds, `benchmarks/tune_slot_deadband.py`.
+    """
+
+    slot_gain: float = 0.5
+    """sma goal per slot error [bands of sma per window of slot error] (benchmarks/tune_slot_deadband.py)"""
+    low: float = -0.05
+    """start burning when the observed sma error falls this far below the goal [band]"""
+    high: float = 0.05
+    """stop burning when it rises this far above the goal [band]"""
+    thrust: float = 0.5
+    """along-track command while burning [fraction of the maximum thrust]"""
+    max_offset: float = 0.5
+    """the sma goal is held within +-max_offset [band]"""
+
+    obs_size = slot.N_OBS
+    tasks = ("SlotKeep-v0",)
+
+    def command(self, obs: NDArray[np.float32]) -> NDArray[np.float32]:
+        goal = np.clip(self.slot_gain * obs[:, slot.O_SLOT], -self.max_offset, self.max_offset)
+        error = obs[:, slot.O_SMA] - goal  # [band]
+        burning = obs[:, slot.O_ORBIT + 6] > 0.0  # the last applied thrust's T entry
+        fire = (error < self.low) | (burning & (error < self.high))
+        actions = np.zeros((obs.shape[0], 3), dtype=np.float32)
+        actions[:, 1] = np.where(fire, self.thrust, 0.0)
+        return actions
+
+
+CONTROLLERS: dict[str, type[Controller]] = {
+    "noop": NoOp,
+    "deadband": Deadband,
+    "feedback": Feedback,
+    "slot_deadband": SlotDeadband,
+}
 """Command-line names of the classical controllers."""
 
-__all__ = ["CONTROLLERS", "Controller", "Deadband", "Feedback", "NoOp"]
+__all__ = ["CONTROLLERS", "Controller", "Deadband", "Feedback", "NoOp", "SlotDeadband"]

@@ -1,11 +1,11 @@
 """Stable-Baselines3 bridge: an SB3 `VecEnv` over the native OrbitKeep vector env.
 
     from orbit_gym.sb3 import make_sb3_vec_env
-    venv = make_sb3_vec_env(num_envs=16, seed=0)          # VecMonitor(OrbitKeepSB3VecEnv)
+    venv = make_sb3_vec_env("OrbitKeep-v0", 16, seed=0)   # VecMonitor(OrbitKeepSB3VecEnv); any task id
     venv = VecNormalize(venv)                             # optional
     PPO("MlpPolicy", venv).learn(100_000)
 
-Sub-env i is `gym.make("OrbitKeep-v0")` seeded `seed + i`, as with SB3's
+Sub-env i is `gym.make(env_id)` seeded `seed + i`, as with SB3's
 `DummyVecEnv`, and gives what `DummyVecEnv` gives: float32 rewards, `dones`,
 `infos[i]["terminal_observation"]` and `infos[i]["TimeLimit.truncated"]`,
 automatic resets. stable-baselines3 is imported when this module is.
@@ -22,16 +22,16 @@ from gymnasium.vector import AutoresetMode
 from stable_baselines3.common.vec_env import VecEnv, VecMonitor
 from stable_baselines3.common.vec_env.base_vec_env import VecEnvIndices, VecEnvStepReturn
 
-from orbit_gym.envs.kernel import INFO_KEYS
-from orbit_gym.envs.orbit_keep_vector import OrbitKeepVectorEnv
+from orbit_gym.envs import vector_env_class
 
 
 class OrbitKeepSB3VecEnv(VecEnv):
-    """SB3 VecEnv of `num_envs` OrbitKeep satellites (one kernel call a step). kwargs go to OrbitKeepVectorEnv."""
+    """SB3 VecEnv of `num_envs` satellites of task `env_id` (one kernel call a step); kwargs go to its vector env."""
 
-    def __init__(self, num_envs: int = 16, **kwargs: Any) -> None:
+    def __init__(self, num_envs: int = 16, *, env_id: str = "OrbitKeep-v0", **kwargs: Any) -> None:
         kwargs.pop("autoreset_mode", None)
-        self.venv = OrbitKeepVectorEnv(num_envs, autoreset_mode=AutoresetMode.SAME_STEP, **kwargs)
+        self.env_id = env_id
+        self.venv = vector_env_class(env_id)(num_envs, autoreset_mode=AutoresetMode.SAME_STEP, **kwargs)
         super().__init__(num_envs, self.venv.single_observation_space, self.venv.single_action_space)
         self.render_mode = self.venv.render_mode
         self._actions: np.ndarray | None = None
@@ -48,7 +48,7 @@ class OrbitKeepSB3VecEnv(VecEnv):
                 mask[i] = True
                 obs, infos = self.venv.reset(seed=seeds, options={**opts, "reset_mask": mask})
             infos = self.venv._infos(self.venv._all)
-        self.reset_infos = _split(infos, self.num_envs)
+        self.reset_infos = _split(infos, self.num_envs, self.venv.task.info_keys)
         self._reset_seeds()
         self._reset_options()
         return obs
@@ -60,8 +60,9 @@ class OrbitKeepSB3VecEnv(VecEnv):
         obs, rewards, terminated, truncated, infos = self.venv.step(self._actions)
         dones = terminated | truncated
         final_info = infos.get("final_info", {})
-        step_infos = _split(final_info, self.num_envs) if dones.any() else []
-        current = _split(infos, self.num_envs)
+        keys = self.venv.task.info_keys
+        step_infos = _split(final_info, self.num_envs, keys) if dones.any() else []
+        current = _split(infos, self.num_envs, keys)
         out: list[dict[str, Any]] = []
         for i in range(self.num_envs):
             if dones[i]:
@@ -107,10 +108,10 @@ class OrbitKeepSB3VecEnv(VecEnv):
         return list(indices) if isinstance(indices, Iterable) else [int(indices)]
 
 
-def _split(infos: dict[str, Any], n: int) -> list[dict[str, Any]]:
+def _split(infos: dict[str, Any], n: int, keys: Sequence[str]) -> list[dict[str, Any]]:
     """A Gymnasium vector info dict (arrays + `_key` masks) as SB3's list of per-env dicts."""
     out: list[dict[str, Any]] = [{} for _ in range(n)]
-    for key in INFO_KEYS:
+    for key in keys:
         if key in infos:
             values, mask = infos[key].tolist(), infos[f"_{key}"]
             for i in np.flatnonzero(mask):
@@ -118,12 +119,25 @@ def _split(infos: dict[str, Any], n: int) -> list[dict[str, Any]]:
     return out
 
 
-def make_sb3_vec_env(num_envs: int = 16, seed: int | None = None, *, monitor: bool = True, **kwargs: Any) -> VecEnv:
-    """The bridge, seeded (sub-env i with seed + i), wrapped in `VecMonitor` (episode returns and lengths).
+def make_sb3_vec_env(
+    env_id: str | int = "OrbitKeep-v0",
+    num_envs: int | None = None,
+    seed: int | None = None,
+    *,
+    monitor: bool = True,
+    **kwargs: Any,
+) -> VecEnv:
+    """The bridge over task `env_id` with `num_envs` (16) sub-envs, seeded (sub-env i with seed + i), wrapped in
+    `VecMonitor` (episode returns and lengths). `make_sb3_vec_env(16, seed=0)` (a count first) means OrbitKeep-v0.
 
-    Ready for `VecNormalize` and PPO; kwargs are OrbitKeep scenario parameters (and `max_episode_steps`).
+    Ready for `VecNormalize` and PPO; kwargs are the task's scenario parameters (and `max_episode_steps`).
     """
-    venv: VecEnv = OrbitKeepSB3VecEnv(num_envs, **kwargs)
+    task, count = env_id, num_envs
+    if not isinstance(env_id, str):  # make_sb3_vec_env(16, seed=0): a count first means OrbitKeep-v0
+        if num_envs is not None:
+            raise ValueError("make_sb3_vec_env: pass the env id first: make_sb3_vec_env(env_id, num_envs, seed)")
+        task, count = "OrbitKeep-v0", env_id
+    venv: VecEnv = OrbitKeepSB3VecEnv(16 if count is None else count, env_id=str(task), **kwargs)
     if seed is not None:
         venv.seed(seed)
     return VecMonitor(venv) if monitor else venv

@@ -84,3 +84,13 @@ def test_atmosphere_block_runs() -> None:
     for value in ("5.91e-12", "1.29e-11", "5.94e-13", ": 926 m", ": 59 m"):
         assert value in printed, value  # the comments say what it prints
     assert "5.91e-12, then 1.29e-11" in block and "# 5.94e-13" in block and "# 926, 59" in block
+
+
+def test_realistic_tasks_block_runs_and_prints_what_it_says() -> None:
+    section = README.split("## The realistic tasks", 1)[1].split("\n## ", 1)[0]
+    (block,) = re.findall(r"```python\n(.*?)```", section, re.S)
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        exec(compile(block, "README.md", "exec"), {})
+    said = [line.split("# ", 1)[1].strip() for line in block.splitlines() if line.startswith("print(")]
+    assert out.getvalue().splitlines() == said

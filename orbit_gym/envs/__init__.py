@@ -1,10 +1,60 @@
-"""Gymnasium environments of orbit_gym (OrbitKeep-v0) and the MDP kernels they share."""
+"""Gymnasium environments of orbit_gym (OrbitKeep-v0, OrbitKeepRealistic-v0, SlotKeep-v0) and the kernels they share."""
 
 from __future__ import annotations
 
-from .config import OrbitKeepConfig, parameter_names
+from .config import OrbitKeepConfig, RealisticConfig, SlotKeepConfig, parameter_names
+from .env import TaskEnv
 from .orbit_keep import OrbitKeepEnv
-from .orbit_keep_vector import OrbitKeepVectorEnv
+from .orbit_keep_vector import OrbitKeepVectorEnv, TaskVectorEnv
+from .realistic import OrbitKeepRealisticEnv, OrbitKeepRealisticVectorEnv
 from .scenario import RESET_OPTIONS
+from .slot_keep import SlotKeepEnv, SlotKeepVectorEnv
+from .spec import TASKS, TaskSpec
 
-__all__ = ["RESET_OPTIONS", "OrbitKeepConfig", "OrbitKeepEnv", "OrbitKeepVectorEnv", "parameter_names"]
+VECTOR_ENVS: dict[str, type[TaskVectorEnv]] = {
+    "OrbitKeep-v0": OrbitKeepVectorEnv,
+    "OrbitKeepRealistic-v0": OrbitKeepRealisticVectorEnv,
+    "SlotKeep-v0": SlotKeepVectorEnv,
+}
+ENVS: dict[str, type[TaskEnv]] = {
+    "OrbitKeep-v0": OrbitKeepEnv,
+    "OrbitKeepRealistic-v0": OrbitKeepRealisticEnv,
+    "SlotKeep-v0": SlotKeepEnv,
+}
+
+
+def vector_env_class(env_id: str) -> type[TaskVectorEnv]:
+    """The native vector env class of a task id; ValueError naming the ids otherwise."""
+    if env_id not in VECTOR_ENVS:
+        raise ValueError(f"env_id: unknown task {env_id!r}; valid: {', '.join(VECTOR_ENVS)}")
+    return VECTOR_ENVS[env_id]
+
+
+def env_class(env_id: str) -> type[TaskEnv]:
+    """The single env class of a task id; ValueError naming the ids otherwise."""
+    if env_id not in ENVS:
+        raise ValueError(f"env_id: unknown task {env_id!r}; valid: {', '.join(ENVS)}")
+    return ENVS[env_id]
+
+
+__all__ = [
+    "ENVS",
+    "RESET_OPTIONS",
+    "TASKS",
+    "VECTOR_ENVS",
+    "OrbitKeepConfig",
+    "OrbitKeepEnv",
+    "OrbitKeepRealisticEnv",
+    "OrbitKeepRealisticVectorEnv",
+    "OrbitKeepVectorEnv",
+    "RealisticConfig",
+    "SlotKeepConfig",
+    "SlotKeepEnv",
+    "SlotKeepVectorEnv",
+    "TaskEnv",
+    "TaskSpec",
+    "TaskVectorEnv",
+    "env_class",
+    "parameter_names",
+    "vector_env_class",
+]

@@ -5,6 +5,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass, field
+from datetime import date, datetime, timedelta, timezone
 from typing import Any
 
 import numpy as np
@@ -20,7 +21,7 @@ from orbit_gym.physics.limits import (
     max_thrust_acceleration,
 )
 
-ATMOSPHERES = ("piecewise", "exponential")
+ATMOSPHERES = ("piecewise", "exponential", "nrlmsis")
 
 
 @dataclass(frozen=True)
@@ -50,7 +51,9 @@ class OrbitKeepConfig:
     drag: bool = True
     """include atmospheric drag"""
     atmosphere: str = "piecewise"
-    """'piecewise' (Vallado Table 8-4) or 'exponential' (the lecture's model fitted at the target altitude)"""
+    """'piecewise' (Vallado Table 8-4), 'exponential' (the lecture's model fitted at the target altitude) or
+    'nrlmsis' (NRLMSIS 2.1 at table cost, following the space weather of the episode's dates: needs
+    start_date_range)"""
     rotating_atmosphere: bool = True
     """the air co-rotates with the Earth (v_rel = v - omega x r)"""
     geodetic_height: bool = True
@@ -116,6 +119,51 @@ class OrbitKeepConfig:
     randomize_phase: bool = True
     """draw the argument of latitude, RAAN and argument of perigee uniformly (else all 0)"""
 
+    # space environment (the realistic tasks); every default here is the ideal OrbitKeep-v0
+    start_date_range: tuple[str, str] | None = None
+    """first and last start date (ISO, UTC midnight) an episode may draw, uniformly by day, from the
+    space-weather history; None: no calendar (the Sun, the Moon, radiation pressure and NRLMSIS need one)"""
+    zonal_degree: int = 2
+    """highest zonal harmonic of the gravity field, 2..6 (J3..J6: EGM96) when j2"""
+    third_bodies: bool = False
+    """the Sun's and the Moon's gravity"""
+    srp_area_m2: float = 0.0
+    """Sun-facing area for solar radiation pressure [m^2] (C_R 1.3), in the Earth's conical shadow"""
+
+    # navigation
+    nav_position_sigma_m: float = 0.0
+    """error of the onboard position estimate, 1 sigma per axis, fresh each decision [m]"""
+    nav_velocity_sigma_mps: float = 0.0
+    """error of the onboard velocity estimate, 1 sigma per axis, fresh each decision [m/s]"""
+
+    # thruster
+    thrust_scale_sigma: float = 0.0
+    """hidden thrust calibration error of the episode, 1 sigma, as a fraction of the thrust [-]"""
+    pointing_sigma_deg: float = 0.0
+    """thrust pointing error, 1 sigma per axis, fresh each decision [deg]"""
+    min_throttle: float = 0.0
+    """smallest thrust fraction the thruster runs at; a smaller command (or what the power allows) is off [-]"""
+    outage_rate_per_day: float = 0.0
+    """mean number of thruster outages a day (scheduled, known in advance: the observation shows the next)"""
+    outage_hours: tuple[float, float] = (2.0, 8.0)
+    """shortest and longest outage, drawn uniformly [h]"""
+
+    # power (solar_power_w = 0: unlimited power)
+    solar_power_w: float = 0.0
+    """solar-array power in full Sun [W]; 0: the thruster never waits for power"""
+    bus_power_w: float = 0.0
+    """the platform's continuous load [W]"""
+    thruster_efficiency: float = 0.45
+    """thruster input power = jet power F v_e / 2 / efficiency [-]"""
+    battery_capacity_wh: float = 100.0
+    """battery capacity [Wh]"""
+    battery_reserve_fraction: float = 0.0
+    """charge the thruster may not use, kept for the platform [-]"""
+    battery_charge_w: float = 1e6
+    """largest charging power [W]"""
+    initial_charge_range: tuple[float, float] = (1.0, 1.0)
+    """battery charge at reset, uniform in this range, as a fraction of the capacity [-]"""
+
     extra: dict[str, Any] = field(default_factory=dict, repr=False, compare=False)
 
     def __post_init__(self) -> None:
@@ -131,8 +179,40 @@ class OrbitKeepConfig:
                 raise ValueError(f"{name}: must be one of {choices} (got {getattr(self, name)!r})")
         for name, bounds in RANGES.items():
             object.__setattr__(self, name, bounds.check(name, getattr(self, name)))
-        object.__setattr__(self, "density_scale_range", _scale_range(self.density_scale_range))
+        object.__setattr__(
+            self, "density_scale_range", _pair("density_scale_range", self.density_scale_range, SCALE_RANGE)
+        )
+        degree = self.zonal_degree
+        if isinstance(degree, bool) or not isinstance(degree, int | np.integer) or not 2 <= degree <= 6:
+            raise ValueError(f"zonal_degree: must be an integer in [2, 6] (got {degree!r})")
+        object.__setattr__(self, "zonal_degree", int(self.zonal_degree))
+        object.__setattr__(self, "outage_hours", _pair("outage_hours", self.outage_hours, Range(0.01, 240.0, "h")))
+        object.__setattr__(
+            self, "initial_charge_range", _pair("initial_charge_range", self.initial_charge_range, Range(0.0, 1.0))
+        )
+        object.__setattr__(self, "start_date_range", _date_range(self.start_date_range, self.episode_days))
         self._check_combination()
+        self._check_space_environment()
+
+    def _check_space_environment(self) -> None:
+        """The calendar the Sun, the Moon and NRLMSIS need, and a battery the thruster can use."""
+        needs = [
+            name
+            for name, on in (
+                ("atmosphere='nrlmsis'", self.atmosphere == "nrlmsis"),
+                ("third_bodies", self.third_bodies),
+                ("srp_area_m2 > 0", self.srp_area_m2 > 0.0),
+            )
+            if on
+        ]
+        if needs and self.start_date_range is None:
+            raise ValueError(
+                f"start_date_range: {', '.join(needs)} need(s) a calendar: give (first, last) ISO start dates"
+            )
+        if self.atmosphere == "nrlmsis" and not self.geodetic_height:
+            raise ValueError("geodetic_height: the NRLMSIS atmosphere takes geodetic heights over WGS-84 (got False)")
+        if not self.battery_reserve_fraction < 1.0:
+            raise ValueError(f"battery_reserve_fraction: must be in [0, 1) (got {self.battery_reserve_fraction!r})")
 
     def _check_combination(self) -> None:
         """Cross-parameter limits: mass, the box above the floor, perigee, step and drag resolution."""
@@ -206,7 +286,7 @@ class OrbitKeepConfig:
 
     def density_table(self) -> NDArray[np.float64]:
         """The atmosphere's layer table (rows h0 [m], rho0 [kg/m^3], H [m])."""
-        if self.atmosphere == "piecewise":
+        if self.atmosphere in ("piecewise", "nrlmsis"):  # NRLMSIS: Vallado's table sizes the limits at the floor
             return PiecewiseExponential().table
         # The lecture's single exponential, fitted at the target altitude to Vallado's row there.
         h0 = self.target_altitude_km * 1e3
@@ -214,18 +294,32 @@ class OrbitKeepConfig:
         row = max(int(np.searchsorted(table[:, 0], h0, side="right")) - 1, 0)
         return Exponential(float(PiecewiseExponential().density(h0)), h0, float(table[row, 2])).table
 
+    @property
+    def stochastic_spacecraft(self) -> bool:
+        """Whether a reset draws more than the ideal task's six numbers (a calendar, noise, thruster errors,
+        outages or a battery): the ideal task's random stream stays what it always was."""
+        return bool(
+            self.start_date_range is not None
+            or self.nav_position_sigma_m > 0.0
+            or self.nav_velocity_sigma_mps > 0.0
+            or self.thrust_scale_sigma > 0.0
+            or self.pointing_sigma_deg > 0.0
+            or self.outage_rate_per_day > 0.0
+            or self.solar_power_w > 0.0
+        )
+
     @classmethod
     def from_kwargs(cls, **kwargs: Any) -> OrbitKeepConfig:
         """Build from keyword arguments; unknown names raise ValueError listing the valid ones."""
-        names = set(parameter_names())
+        names = set(parameter_names(cls))
         known = {k: v for k, v in kwargs.items() if k in names}
         unknown = {k: v for k, v in kwargs.items() if k not in names}
         return cls(**known, extra=unknown)
 
 
-def parameter_names() -> list[str]:
-    """Names of the scenario parameters (the env's keyword arguments)."""
-    return [f.name for f in dataclasses.fields(OrbitKeepConfig) if f.name != "extra"]
+def parameter_names(config_class: type[OrbitKeepConfig] | None = None) -> list[str]:
+    """Names of the scenario parameters (the env's keyword arguments) of `config_class` (OrbitKeepConfig)."""
+    return [f.name for f in dataclasses.fields(config_class or OrbitKeepConfig) if f.name != "extra"]
 
 
 @dataclass(frozen=True)
@@ -290,19 +384,173 @@ RANGES: dict[str, Range] = {
     "terminal_penalty": Range(0.0, 1e6),
     "initial_offset_fraction": Range(0.0, 1.0),
     "eccentricity_max": Range(0.0, ECCENTRICITY_LIMIT),
+    "srp_area_m2": Range(0.0, 1e4, "m^2"),
+    "nav_position_sigma_m": Range(0.0, 1e3, "m"),
+    "nav_velocity_sigma_mps": Range(0.0, 10.0, "m/s"),
+    "thrust_scale_sigma": Range(0.0, 0.2),
+    "pointing_sigma_deg": Range(0.0, 10.0, "deg"),
+    "min_throttle": Range(0.0, 1.0),
+    "outage_rate_per_day": Range(0.0, 24.0, "1/day"),
+    "solar_power_w": Range(0.0, 1e6, "W"),
+    "bus_power_w": Range(0.0, 1e6, "W"),
+    "thruster_efficiency": Range(0.01, 1.0),
+    "battery_capacity_wh": Range(0.001, 1e6, "Wh"),
+    "battery_reserve_fraction": Range(0.0, 1.0),
+    "battery_charge_w": Range(0.0, 1e9, "W"),
 }
 """Valid range of every numeric parameter (the cross-parameter limits are checked after these)."""
 
-FLAGS = ("j2", "drag", "rotating_atmosphere", "randomize_phase", "geodetic_height")
+PAIRS = ("density_scale_range", "outage_hours", "initial_charge_range", "start_date_range")
+"""parameters that are pairs (low, high) or (first, last)"""
+
+FLAGS = ("j2", "drag", "rotating_atmosphere", "randomize_phase", "geodetic_height", "third_bodies")
 
 
-def _scale_range(value: Any) -> tuple[float, float]:
-    name = "density_scale_range"
+def _pair(name: str, value: Any, bounds: Range) -> tuple[float, float]:
+    """A (low, high) pair of numbers in `bounds` with low <= high."""
     try:
         lo, hi = value
     except (TypeError, ValueError):
         raise ValueError(f"{name}: must be a pair (low, high) (got {value!r})") from None
-    lo, hi = SCALE_RANGE.check(f"{name}[0]", lo), SCALE_RANGE.check(f"{name}[1]", hi)
+    lo, hi = bounds.check(f"{name}[0]", lo), bounds.check(f"{name}[1]", hi)
     if not lo <= hi:
-        raise ValueError(f"{name}: must satisfy low <= high, both in {SCALE_RANGE.text()} (got {value!r})")
+        raise ValueError(f"{name}: must satisfy low <= high, both in {bounds.text()} (got {value!r})")
     return lo, hi
+
+
+def start_date_bounds(episode_days: float) -> tuple[date, date]:
+    """First and last start date whose episode lies inside the space-weather history."""
+    from orbit_gym.physics.space_weather import history
+
+    h = history()
+    return h.first_day + timedelta(days=1), h.last_day - timedelta(days=math.ceil(episode_days))
+
+
+def check_start_date(name: str, value: Any, episode_days: float) -> date:
+    """`value` (ISO string, date or datetime; naive means UTC) as a UTC date whose episode the history covers."""
+    if isinstance(value, datetime):
+        day = (value.astimezone(timezone.utc) if value.tzinfo else value).date()
+    elif isinstance(value, date):
+        day = value
+    elif isinstance(value, str):
+        try:
+            parsed = datetime.fromisoformat(value)
+        except ValueError:
+            raise ValueError(f"{name}: must be an ISO 8601 date such as '2024-05-10' (got {value!r})") from None
+        day = (parsed.astimezone(timezone.utc) if parsed.tzinfo else parsed).date()
+    else:
+        raise ValueError(f"{name}: must be an ISO 8601 date string, a date or a datetime (got {value!r})")
+    first, last = start_date_bounds(episode_days)
+    if not first <= day <= last:
+        raise ValueError(
+            f"{name}: {day.isoformat()} is outside the dates the space-weather history covers for an episode of "
+            f"{episode_days:g} days: {first.isoformat()} to {last.isoformat()}"
+        )
+    return day
+
+
+def _date_range(value: Any, episode_days: float) -> tuple[str, str] | None:
+    name = "start_date_range"
+    if value is None:
+        return None
+    if isinstance(value, str | bytes):
+        raise ValueError(f"{name}: must be None or a pair (first, last) of ISO dates (got {value!r})")
+    try:
+        a, b = value
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}: must be None or a pair (first, last) of ISO dates (got {value!r})") from None
+    first = check_start_date(f"{name}[0]", a, episode_days)
+    last = check_start_date(f"{name}[1]", b, episode_days)
+    if not first <= last:
+        raise ValueError(f"{name}: the first date must not be after the last (got {value!r})")
+    return first.isoformat(), last.isoformat()
+
+
+@dataclass(frozen=True)
+class RealisticConfig(OrbitKeepConfig):
+    """OrbitKeepRealistic-v0's scenario: OrbitKeep-v0's fields with the realism on. Defaults and sources:
+
+    - DOP853 at 300 s (two substeps a decision; 0.4 rad of the lowest orbit is 345 s);
+    - 300 km, where a 10 mN thruster is ~5x the drag of the NRLMSIS density at
+      moderate activity but only ~1-2x at storm and solar-maximum density;
+    - `atmosphere="nrlmsis"` following the real F10.7 and Ap of the episode's
+      dates (2000-2024: solar cycles 23-25, with their storms), density scale
+      (0.8, 1.25): NRLMSIS's own error against measured densities, ~15-20 %
+      (Emmert 2015, Adv. Space Res. 56:773);
+    - J2..J6 (EGM96), Sun and Moon, radiation pressure on 1 m^2;
+    - navigation 10 m / 0.1 m/s per axis: real-time GNSS fixes without an
+      orbit filter (Montenbruck & Ramos-Bosch 2008, GPS Solutions 12:187);
+    - thrust calibration 3 % (1 sigma, hidden), pointing 1 deg: Hall thrusters'
+      thrust uncertainty of a few % and small-satellite attitude control;
+      minimum throttle 30 % (Hall thrusters of this class throttle over
+      roughly 30-100 % of nominal power); the minimum firing time is the
+      decision interval (a command holds for 10 minutes unless power or an
+      outage stops it);
+    - power: thruster input = jet power / 0.45 (163 W at 10 mN, 1500 s; the
+      BHT-200 Hall thruster: 13 mN, 1390 s at 200 W, efficiency ~0.44), a
+      180 W array, 40 W bus load, a 150 Wh battery whose lowest 70 % the
+      thruster may not use (LEO batteries cycle at <= 30 % depth of discharge
+      for cycle life: Wertz et al., Space Mission Engineering: The New SMAD,
+      Sec. 21.2), charged at <= 75 W (C/2): thrust in shadow, up to ~40 % of a
+      300 km orbit, is possible but short and must be planned;
+    - outages 0.2 a day, 2-8 hours (scheduled operations; a scenario choice,
+      no public statistics), known in advance through the observation.
+    """
+
+    target_altitude_km: float = 300.0
+    integrator_step_s: float = 300.0
+    atmosphere: str = "nrlmsis"
+    density_scale_range: tuple[float, float] = (0.8, 1.25)
+    start_date_range: tuple[str, str] | None = ("2000-01-01", "2024-12-31")
+    zonal_degree: int = 6
+    third_bodies: bool = True
+    srp_area_m2: float = 1.0
+    nav_position_sigma_m: float = 10.0
+    nav_velocity_sigma_mps: float = 0.1
+    thrust_scale_sigma: float = 0.03
+    pointing_sigma_deg: float = 1.0
+    min_throttle: float = 0.3
+    outage_rate_per_day: float = 0.2
+    solar_power_w: float = 180.0
+    bus_power_w: float = 40.0
+    battery_capacity_wh: float = 150.0
+    battery_reserve_fraction: float = 0.7
+    battery_charge_w: float = 75.0
+    initial_charge_range: tuple[float, float] = (0.7, 1.0)
+
+
+@dataclass(frozen=True)
+class SlotKeepConfig(RealisticConfig):
+    """SlotKeep-v0's scenario: the realistic spacecraft, kept within an along-track window of its slot.
+
+    The window of +-10 km is a constellation slot's scale (Starlink-type
+    slots are tens of km along track; Sentinel-1 keeps a 50 m tube, far
+    tighter); the sma band is +-1 km (its box, 3 km, ends the episode).
+    Start eccentricity at most 1e-5: an eccentricity e makes the along-track
+    position librate by +-2 a e about its mean once an orbit (6.7 km at
+    OrbitKeep-v0's 5e-4, 0.13 km here); slot-kept orbits control it.
+    """
+
+    band_m: float = 1000.0
+    eccentricity_max: float = 1e-5
+    window_m: float = 10000.0
+    """half-width of the along-track window around the slot [m]"""
+    window_box_multiple: float = 3.0
+    """the episode terminates when |slot error| exceeds window_box_multiple * window_m [-]"""
+    initial_slot_offset_fraction: float = 0.5
+    """initial slot error uniform in +-initial_slot_offset_fraction * window_m [-]"""
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        for name, bounds in (
+            ("window_m", Range(1.0, 1e7, "m")),
+            ("window_box_multiple", Range(1.0, 100.0, low_open=True)),
+            ("initial_slot_offset_fraction", Range(0.0, 1.0)),
+        ):
+            object.__setattr__(self, name, bounds.check(name, getattr(self, name)))
+        a = R_EARTH + self.target_altitude_km * 1e3
+        if self.window_box_multiple * self.window_m > math.pi * a:
+            raise ValueError(
+                f"window_m: the window box (window_box_multiple * window_m) must be under half an orbit, "
+                f"{math.pi * a:.4g} m (got {self.window_box_multiple * self.window_m:g} m)"
+            )

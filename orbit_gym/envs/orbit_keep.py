@@ -1,58 +1,12 @@
-"""OrbitKeepEnv: station keeping of a low-Earth-orbit satellite against drag, with J2."""
+"""OrbitKeepEnv: station keeping of a low-Earth-orbit satellite against drag, with J2 (the ideal task)."""
 
 from __future__ import annotations
 
-from typing import Any, SupportsFloat
-
-import gymnasium as gym
-import numpy as np
-from gymnasium import spaces
-from numpy.typing import NDArray
-
-from .actions import as_actions
-from .config import OrbitKeepConfig
-from .kernel import (
-    C_SMA_OBS_MAX,
-    ECC_OBS_MAX,
-    I_DRAG_DV,
-    I_DV,
-    I_REWARD,
-    I_SMA,
-    I_TERMINATED,
-    I_TIME,
-    INFO_KEYS,
-    N_INFO,
-    N_OBS,
-    N_SIM,
-    OK,
-    RATE_OBS_MAX,
-    S_LAST,
-    pack_config,
-    reset_one,
-    step_one,
-)
-from .scenario import check_options, draw_scenario
-
-_N_KEYS = len(INFO_KEYS)
-_IN_BAND = INFO_KEYS.index("in_band")
+from .env import TaskEnv, history_record
+from .spec import ORBIT_KEEP
 
 
-def history_record(sim: NDArray[np.float64], info: NDArray[np.float64]) -> NDArray[np.float64]:
-    """One row of what the renderer draws: time, sma error, delta-v, drag delta-v, position, applied thrust."""
-    return np.concatenate(
-        ([info[I_TIME], info[I_SMA], info[I_DV], info[I_DRAG_DV]], sim[0:3], sim[S_LAST : S_LAST + 3])
-    )
-
-
-def observation_bounds(cfg: NDArray[np.float64]) -> tuple[NDArray[np.float32], NDArray[np.float32]]:
-    """(low, high) of the observation Box for a packed config."""
-    box = cfg[C_SMA_OBS_MAX]
-    low = np.array([-box, -RATE_OBS_MAX, 0.0, -1.0, -1.0, 0.0, 0.0, -1.0, -1.0, -1.0], dtype=np.float32)
-    high = np.array([box, RATE_OBS_MAX, ECC_OBS_MAX, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0], dtype=np.float32)
-    return low, high
-
-
-class OrbitKeepEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
+class OrbitKeepEnv(TaskEnv):
     r"""
     ## Description
 
@@ -111,9 +65,8 @@ class OrbitKeepEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
     | 7-9 | thrust applied in the last step (R, T, N) | -1 | 1 | fraction of max_thrust_n |
 
     Entry 1 with entries 7-9 lets a policy separate its own effect from
-    drag's. Time left is measured against `episode_days` (10 days: the
-    registered 1440 steps); the env cannot see the TimeLimit around it, so
-    when you change `max_episode_steps`, pass the matching `episode_days`.
+    drag's. Time left is measured against `episode_days`, the horizon at
+    which the env truncates (10 days: 1440 steps).
 
     ## Rewards
 
@@ -154,8 +107,10 @@ class OrbitKeepEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
       Below the floor the air is held at its floor density, so that step
       stays finite; a step that broke down anyway (a last safety net; no
       valid scenario reaches it) is undone and ends the episode.
-    - Truncated: by the TimeLimit of `gym.make` after 1440 steps (10 days of
-      10-minute decisions); the env never truncates by itself.
+    - Truncated: after `episode_days` of decisions (1440 steps: 10 days of
+      10-minute decisions), by the env itself, however it is built (`gym.make`,
+      `gym.make_vec`, the SB3 bridge); a `max_episode_steps` given to
+      `gym.make` adds a TimeLimit that can only end episodes earlier.
 
     ## Info
 
@@ -194,10 +149,20 @@ class OrbitKeepEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
     | band_m, box_multiple | 500, 3 | m, - | band half-width; termination at box_multiple bands |
     | reentry_altitude_km | 120 | km | termination floor |
     | decision_interval_s, integrator_step_s, integrator | 600, 200, "dop853" | s, s, - | time stepping |
-    | episode_days | 10 | days | horizon of the time-left entry (match it to max_episode_steps) |
+    | episode_days | 10 | days | episode length: the env truncates there (and time left counts down to it) |
     | reward_in_band, reward_tracking, reward_propellant, terminal_penalty | 1, 0.5, 2, 100 | - | reward weights |
     | density_scale_range | (0.3, 3.0) | - | solar-activity randomisation |
     | initial_offset_fraction, eccentricity_max, randomize_phase | 0.5, 5e-4, True | -, -, - | start randomisation |
+    | start_date_range, zonal_degree, third_bodies, srp_area_m2 | None, 2, False, 0 | -, -, -, m^2 | space env. (off) |
+    | nav_position_sigma_m, nav_velocity_sigma_mps | 0, 0 | m, m/s | navigation error (off) |
+    | thrust_scale_sigma, pointing_sigma_deg, min_throttle | 0, 0, 0 | -, deg, - | thruster errors and limits (off) |
+    | outage_rate_per_day, outage_hours | 0, (2, 8) | 1/day, h | thruster outages (off) |
+    | solar_power_w, bus_power_w, thruster_efficiency | 0, 0, 0.45 | W, W, - | power (0 W: unlimited) |
+    | battery_capacity_wh, battery_reserve_fraction | 100, 0 | Wh, - | battery (unused without a power limit) |
+    | battery_charge_w, initial_charge_range | 1e6, (1, 1) | W, - | charging limit, charge at reset |
+
+    The last six rows are the realism of OrbitKeepRealistic-v0 (whose
+    docstring explains them), off here: OrbitKeep-v0 is the ideal case.
 
     Invalid values raise ValueError at construction naming the parameter and
     its valid range: every number has a physical range (`OrbitKeepConfig`'s
@@ -226,82 +191,15 @@ class OrbitKeepEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
       are now at the height over the WGS-84 ellipsoid (they were at |r| - R, 0-13 km
       lower over a 51.6 deg orbit: +13.5 % density on average); decay is ~10 %
       slower at 350-420 km. `geodetic_height=False` gives the previous physics.
+      The env truncates by itself at `episode_days` (registered without a
+      TimeLimit): before, `gym.make` stopped at 1440 steps whatever the
+      decision interval, while the vector env and the SB3 bridge followed
+      `episode_days`. Thrust is now held per integrator substep (the power
+      model of the realistic tasks switches it within a step): returns move
+      by ~1e-6.
     """
 
-    metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 30}  # noqa: RUF012 (gymnasium's convention)
+    task = ORBIT_KEEP
 
-    def __init__(self, render_mode: str | None = None, **kwargs: Any) -> None:
-        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ValueError(
-                f"render_mode: must be None or one of {self.metadata['render_modes']} (got {render_mode!r})"
-            )
-        self.render_mode = render_mode
-        self.config = OrbitKeepConfig.from_kwargs(**kwargs)
-        self._cfg, self._table = pack_config(self.config)
-        self.action_space = spaces.Box(-1.0, 1.0, (3,), np.float32)
-        low, high = observation_bounds(self._cfg)
-        self.observation_space = spaces.Box(low, high, dtype=np.float32)
-        self._sim = np.zeros(N_SIM)
-        self._obs = np.zeros(N_OBS, dtype=np.float32)
-        self._info = np.zeros(N_INFO)
-        self._has_reset = False
-        self._history: list[NDArray[np.float64]] = []
-        self._renderer: Any = None
 
-    def reset(
-        self, *, seed: int | None = None, options: dict[str, Any] | None = None
-    ) -> tuple[NDArray[np.float32], dict[str, Any]]:
-        pinned = check_options(self.config, options)  # before seeding: a rejected reset changes nothing
-        super().reset(seed=seed)
-        draws = draw_scenario(self.np_random, self.config, pinned)
-        reset_one(self._sim, self._cfg, draws, self._obs, self._info)
-        self._has_reset = True
-        if self.render_mode is not None:
-            self._history = [self._record()]
-        if self.render_mode == "human":
-            self.render()
-        return self._obs.copy(), self._info_dict()
-
-    def step(self, action: Any) -> tuple[NDArray[np.float32], SupportsFloat, bool, bool, dict[str, Any]]:
-        if not self._has_reset:
-            raise gym.error.ResetNeeded("Call reset() before step().")
-        act = as_actions(action, (3,), check_finite=False)
-        if step_one(self._sim, act, self._cfg, self._table, self._obs, self._info) != OK:
-            raise ValueError(f"action: must be finite, got {action!r}; the state is unchanged")
-        if self.render_mode is not None:
-            self._history.append(self._record())
-            if self.render_mode == "human":
-                self.render()
-        return self._obs.copy(), float(self._info[I_REWARD]), bool(self._info[I_TERMINATED]), False, self._info_dict()
-
-    def _info_dict(self) -> dict[str, Any]:
-        info = dict(zip(INFO_KEYS, self._info[:_N_KEYS].tolist(), strict=True))
-        info["in_band"] = info["in_band"] > 0.5
-        return info
-
-    def _record(self) -> NDArray[np.float64]:
-        return history_record(self._sim, self._info)
-
-    def render(self) -> NDArray[np.uint8] | None:
-        if self.render_mode is None:
-            gym.logger.warn("render() called without a render_mode; pass render_mode='rgb_array' or 'human'.")
-            return None
-        if not self._history:
-            raise gym.error.ResetNeeded("Call reset() before render().")
-        from orbit_gym.render import Renderer  # matplotlib is imported only here
-
-        if self._renderer is None:
-            cfg = self.config
-            self._renderer = Renderer(cfg.band_m, cfg.box_multiple, cfg.episode_days, human=self.render_mode == "human")
-        frame = self._renderer.draw(np.asarray(self._history))
-        return frame if self.render_mode == "rgb_array" else None
-
-    def close(self) -> None:
-        if self._renderer is not None:
-            self._renderer.close()
-            self._renderer = None
-
-    def __getstate__(self) -> dict[str, Any]:
-        state = self.__dict__.copy()
-        state["_renderer"] = None  # matplotlib figures do not pickle; a new one is made on demand
-        return state
+__all__ = ["OrbitKeepEnv", "history_record"]

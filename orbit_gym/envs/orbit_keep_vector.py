@@ -1,9 +1,9 @@
-"""OrbitKeepVectorEnv: N OrbitKeep satellites stepped by one batched kernel call."""
+"""TaskVectorEnv: N satellites of any task stepped by one batched kernel call; OrbitKeepVectorEnv is OrbitKeep-v0's."""
 
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 from gymnasium import spaces
@@ -15,51 +15,38 @@ from numpy.typing import NDArray
 from orbit_gym._threading import PARALLEL_LOCK, run_parallel
 
 from .actions import as_actions
-from .config import OrbitKeepConfig
-from .kernel import (
-    C_DT,
-    I_REWARD,
-    I_TERMINATED,
-    INFO_KEYS,
-    N_DRAWS,
-    N_INFO,
-    N_OBS,
-    N_SIM,
-    evaluations_per_step,
-    pack_config,
-    reset_rows,
-    step_batch,
-)
-from .orbit_keep import history_record, observation_bounds
+from .env import history_record
+from .kernel import evaluations_per_step, reset_rows, step_batch
+from .layout import I_REWARD, I_TERMINATED, N_DRAWS, N_INFO, N_SIM
 from .scenario import Pinned, check_options, draw_scenario
+from .spec import BOOL_KEYS, ORBIT_KEEP, TaskSpec
 
-_IN_BAND = INFO_KEYS.index("in_band")
 
+class TaskVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDArray[Any]]):
+    """`num_envs` independent satellites of the subclass's `task` in one batched numba kernel.
 
-class OrbitKeepVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDArray[Any]]):
-    """`num_envs` independent OrbitKeep-v0 satellites in one batched numba kernel.
-
-    Sub-env i behaves exactly as `gym.make("OrbitKeep-v0", max_episode_steps=...)`
-    seeded with `seed + i` (the convention of Gymnasium's `SyncVectorEnv` and
+    Sub-env i behaves exactly as `gym.make(task id)` seeded with `seed + i` (the convention of Gymnasium's
+    `SyncVectorEnv` and
     SB3's `DummyVecEnv`): same kernels, same draws from its own generator, same
     observations, rewards, terminations and truncations, bit for bit.
 
     Args:
         num_envs: number of satellites (>= 1).
-        max_episode_steps: truncation horizon; None means episode_days /
-            decision_interval_s (1440 steps at the defaults, as registered).
-            As in the single env, the time-left observation follows episode_days.
+        max_episode_steps: None (the env's own horizon, episode_days of
+            decisions), or a step count that ends episodes earlier, as
+            `gym.make(..., max_episode_steps=...)`'s TimeLimit does.
         autoreset_mode: `AutoresetMode.NEXT_STEP` (default: a finished sub-env
             is reset on the next `step`, whose action for it is ignored) or
             `AutoresetMode.SAME_STEP` (reset at once; `infos["final_obs"]` and
             `infos["final_info"]` hold the last observation and info).
         render_mode: None or "rgb_array" (`render()` returns one frame per sub-env).
-        **kwargs: the scenario parameters of `OrbitKeepConfig`, as for the single env.
+        **kwargs: the task's scenario parameters, as for the single env.
 
     Infos are a dict of arrays with `_key` masks, as Gymnasium's vector envs give them.
     """
 
     metadata: dict[str, Any] = {"render_modes": ["rgb_array"], "autoreset_mode": AutoresetMode.NEXT_STEP}  # noqa: RUF012
+    task: ClassVar[TaskSpec] = ORBIT_KEEP
 
     def __init__(
         self,
@@ -75,19 +62,17 @@ class OrbitKeepVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDA
         mode = _autoreset_mode(autoreset_mode)
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode: must be None or 'rgb_array' for the vector env (got {render_mode!r})")
-        self.config = OrbitKeepConfig.from_kwargs(**kwargs)
-        self._cfg, self._table = pack_config(self.config)
+        self.config = self.task.config_class.from_kwargs(**kwargs)
+        self._packed = p = self.task.pack(self.config)
+        self._cfg, self._table = p.cfg, p.table
         self._parallel = run_parallel(int(num_envs), evaluations_per_step(self._cfg))
-        dt = self._cfg[C_DT]
-        if max_episode_steps is None:
-            max_episode_steps = round(self.config.episode_days * 86400.0 / dt)
-        if (
+        if max_episode_steps is not None and (
             isinstance(max_episode_steps, bool)
             or not isinstance(max_episode_steps, int | np.integer)
             or max_episode_steps < 1
         ):
-            raise ValueError(f"max_episode_steps: must be an integer >= 1 (got {max_episode_steps!r})")
-        self.max_episode_steps = int(max_episode_steps)
+            raise ValueError(f"max_episode_steps: must be None or an integer >= 1 (got {max_episode_steps!r})")
+        self.max_episode_steps = p.horizon if max_episode_steps is None else min(int(max_episode_steps), p.horizon)
 
         n = int(num_envs)
         self.num_envs = n
@@ -95,13 +80,15 @@ class OrbitKeepVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDA
         self.metadata = {**type(self).metadata, "autoreset_mode": mode}
         self.autoreset_mode = mode
         self.single_action_space = spaces.Box(-1.0, 1.0, (3,), np.float32)
-        low, high = observation_bounds(self._cfg)
-        self.single_observation_space = spaces.Box(low, high, dtype=np.float32)
+        self.single_observation_space = spaces.Box(p.obs_low, p.obs_high, dtype=np.float32)
         self.action_space = batch_space(self.single_action_space, n)
         self.observation_space = batch_space(self.single_observation_space, n)
 
         self._sim = np.zeros((n, N_SIM))
-        self._obs = np.zeros((n, N_OBS), dtype=np.float32)
+        self._obs = np.zeros((n, p.n_obs), dtype=np.float32)
+        self._eph = np.zeros((n, *p.window))
+        self._keys = self.task.info_keys
+        self._index = self.task.info_index
         self._info = np.zeros((n, N_INFO))
         self._steps = np.zeros(n, dtype=np.int64)
         self._autoreset = np.zeros(n, dtype=np.bool_)
@@ -156,8 +143,22 @@ class OrbitKeepVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDA
         next_step = self.autoreset_mode == AutoresetMode.NEXT_STEP
         restarting = self._autoreset  # only NEXT_STEP ever sets it: sub-envs that finished last step
         active = ~restarting
+        p = self._packed
         with PARALLEL_LOCK:
-            step_batch(self._sim, a, active, self._cfg, self._table, self._obs, self._info, self._parallel)
+            step_batch(
+                self._sim,
+                a,
+                active,
+                self._cfg,
+                self._table,
+                self._eph,
+                p.w_by_time,
+                p.ao_shape,
+                p.daily,
+                self._obs,
+                self._info,
+                self._parallel,
+            )
         self._steps += active
         rewards = np.where(active, self._info[:, I_REWARD], 0.0)
         terminated = active & (self._info[:, I_TERMINATED] > 0.5)
@@ -185,7 +186,20 @@ class OrbitKeepVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDA
         draws = np.empty((len(rows), N_DRAWS))
         for k, i in enumerate(rows):
             draws[k] = draw_scenario(self._rngs[i], self.config, pinned)  # type: ignore[arg-type]
-        reset_rows(self._sim, rows.astype(np.int64), self._cfg, draws, self._obs, self._info)
+        p = self._packed
+        reset_rows(
+            self._sim,
+            rows.astype(np.int64),
+            self._cfg,
+            draws,
+            self._table,
+            self._eph,
+            p.w_by_time,
+            p.ao_shape,
+            p.daily,
+            self._obs,
+            self._info,
+        )
         self._steps[rows] = 0
         if self.render_mode:
             for i in rows:
@@ -194,11 +208,11 @@ class OrbitKeepVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDA
 
     def _infos(self, mask: NDArray[np.bool_]) -> dict[str, Any]:
         """Dict of arrays with `_key` masks (zeros outside the mask, as SyncVectorEnv gives them)."""
-        values = np.where(mask[:, None], self._info[:, : len(INFO_KEYS)], 0.0).T
-        masks = np.repeat(mask[None], len(INFO_KEYS), axis=0)
+        values = np.where(mask[:, None], self._info[:, self._index], 0.0).T
+        masks = np.repeat(mask[None], len(self._keys), axis=0)
         infos: dict[str, Any] = {}
-        for j, key in enumerate(INFO_KEYS):
-            infos[key] = values[j] > 0.5 if j == _IN_BAND else values[j]
+        for j, key in enumerate(self._keys):
+            infos[key] = values[j] > 0.5 if key in BOOL_KEYS else values[j]
             infos[f"_{key}"] = masks[j]
         return infos
 
@@ -222,6 +236,12 @@ class OrbitKeepVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDA
         for r in self._renderers:
             r.close()
         self._renderers = []
+
+
+class OrbitKeepVectorEnv(TaskVectorEnv):
+    """`num_envs` independent OrbitKeep-v0 satellites in one batched numba kernel (see `TaskVectorEnv`)."""
+
+    task = ORBIT_KEEP
 
 
 def _autoreset_mode(mode: AutoresetMode | str) -> AutoresetMode:

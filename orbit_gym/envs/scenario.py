@@ -15,9 +15,30 @@ import numpy as np
 from numpy.typing import NDArray
 
 from orbit_gym.physics import R_EARTH
+from orbit_gym.physics.time import seconds_since_j2000
 
-from .config import ECCENTRICITY_LIMIT, SCALE_RANGE, OrbitKeepConfig, real_number
-from .kernel import D_ARG_LAT, D_ARGP, D_ECC, D_OFFSET, D_RAAN, D_RHO, N_DRAWS
+from .config import ECCENTRICITY_LIMIT, SCALE_RANGE, OrbitKeepConfig, SlotKeepConfig, check_start_date, real_number
+from .layout import (
+    D_ARG_LAT,
+    D_ARGP,
+    D_CHARGE,
+    D_ECC,
+    D_EPOCH,
+    D_KEY,
+    D_OFFSET,
+    D_RAAN,
+    D_RHO,
+    D_SLOT,
+    D_THRUST_SCALE,
+    N_DRAWS,
+)
+from .noise import KEY_LIMIT
+
+N_BASE_DRAWS = 6
+"""the ideal task's draws of a reset (density scale, offset, eccentricity, three phases)"""
+
+THRUST_SCALE_LIMIT = 0.25
+"""the hidden thrust calibration factor is drawn within 1 +- this (a 3-sigma bound at the largest sigma)"""
 
 RESET_OPTIONS = {
     "density_scale": D_RHO,
@@ -26,6 +47,10 @@ RESET_OPTIONS = {
     "raan_rad": D_RAAN,
     "eccentricity": D_ECC,
     "argp_rad": D_ARGP,
+    "start_date": D_EPOCH,
+    "thrust_scale": D_THRUST_SCALE,
+    "battery_charge_fraction": D_CHARGE,
+    "slot_offset_m": D_SLOT,
 }
 """`reset(options=...)` keys that pin a scenario value (units in the names), and their slot."""
 
@@ -47,8 +72,9 @@ def check_options(config: OrbitKeepConfig, options: Any, ignore: tuple[str, ...]
     for key, value in options.items():
         if key in ignore:
             continue
-        if key not in RESET_OPTIONS:
-            raise ValueError(f"options: unknown key {key!r}; valid: {', '.join(RESET_OPTIONS)}")
+        valid = valid_options(config)
+        if key not in valid:
+            raise ValueError(f"options: unknown key {key!r}; valid here: {', '.join(valid)}")
         pinned[RESET_OPTIONS[key]] = _check_option(key, value, config)
     if D_ECC in pinned:
         # Perigee above the floor: against the pinned offset, or the lowest one a reset can draw.
@@ -63,6 +89,19 @@ def check_options(config: OrbitKeepConfig, options: Any, ignore: tuple[str, ...]
     return pinned
 
 
+def valid_options(config: OrbitKeepConfig) -> list[str]:
+    """The `reset(options=...)` keys a scenario takes (a calendar, a battery, a slot add their own)."""
+    keys = list(RESET_OPTIONS)[:6]
+    if config.start_date_range is not None:
+        keys.append("start_date")
+    keys.append("thrust_scale")
+    if config.solar_power_w > 0.0:
+        keys.append("battery_charge_fraction")
+    if isinstance(config, SlotKeepConfig):
+        keys.append("slot_offset_m")
+    return keys
+
+
 def draw_scenario(rng: np.random.Generator, config: OrbitKeepConfig, pinned: Pinned) -> NDArray[np.float64]:
     """Scenario draws (indices `kernel.D_*`) for one episode, with the `pinned` values of `check_options`.
 
@@ -70,7 +109,7 @@ def draw_scenario(rng: np.random.Generator, config: OrbitKeepConfig, pinned: Pin
     value leaves the others as they would have been.
     """
     lo, hi = config.density_scale_range
-    u = rng.random(N_DRAWS)  # one call: a reset costs microseconds, and each generator call ~1 us
+    u = rng.random(N_BASE_DRAWS)  # one call: a reset costs microseconds, and each generator call ~1 us
     draws = np.empty(N_DRAWS)
     draws[D_RHO] = lo * (hi / lo) ** u[0]  # log-uniform in [lo, hi]
     draws[D_OFFSET] = (2.0 * u[1] - 1.0) * config.initial_offset_fraction * config.band_m
@@ -79,6 +118,24 @@ def draw_scenario(rng: np.random.Generator, config: OrbitKeepConfig, pinned: Pin
     draws[D_ARG_LAT] = phase * u[3]
     draws[D_RAAN] = phase * u[4]
     draws[D_ARGP] = phase * u[5]
+    draws[D_EPOCH] = 0.0
+    draws[D_THRUST_SCALE] = 1.0
+    draws[D_KEY] = 0.0
+    draws[D_SLOT] = 0.0
+    draws[D_CHARGE] = 1.0
+    if config.stochastic_spacecraft:  # the ideal task's stream stays its six numbers a reset
+        v = rng.random(3)
+        if config.start_date_range is not None:
+            first, last = (seconds_since_j2000(d) for d in config.start_date_range)
+            days = round((last - first) / 86400.0)
+            draws[D_EPOCH] = first + 86400.0 * min(int(v[0] * (days + 1)), days)
+        lo, hi = config.initial_charge_range
+        draws[D_CHARGE] = lo + (hi - lo) * v[1]
+        if isinstance(config, SlotKeepConfig):
+            draws[D_SLOT] = (2.0 * v[2] - 1.0) * config.initial_slot_offset_fraction * config.window_m
+        bias = config.thrust_scale_sigma * float(rng.standard_normal())
+        draws[D_THRUST_SCALE] = 1.0 + min(max(bias, -THRUST_SCALE_LIMIT), THRUST_SCALE_LIMIT)
+        draws[D_KEY] = float(rng.integers(0, KEY_LIMIT))
     for slot, value in pinned.items():
         draws[slot] = value
     return draws
@@ -86,7 +143,17 @@ def draw_scenario(rng: np.random.Generator, config: OrbitKeepConfig, pinned: Pin
 
 def _check_option(key: str, value: Any, config: OrbitKeepConfig) -> float:
     name = f"options[{key!r}]"
+    if key == "start_date":
+        return seconds_since_j2000(check_start_date(name, value, config.episode_days).isoformat())
     x = real_number(name, value)
+    if key == "thrust_scale" and not 1.0 - THRUST_SCALE_LIMIT <= x <= 1.0 + THRUST_SCALE_LIMIT:
+        raise ValueError(f"{name}: must be in [{1 - THRUST_SCALE_LIMIT:g}, {1 + THRUST_SCALE_LIMIT:g}] (got {value!r})")
+    if key == "battery_charge_fraction" and not 0.0 <= x <= 1.0:
+        raise ValueError(f"{name}: must be in [0, 1] (got {value!r})")
+    if key == "slot_offset_m" and isinstance(config, SlotKeepConfig):
+        wbox = config.window_box_multiple * config.window_m
+        if abs(x) >= wbox:
+            raise ValueError(f"{name}: must be inside the window box, |offset| < {wbox:g} m (got {value!r})")
     if key == "density_scale" and not SCALE_RANGE.low <= x <= SCALE_RANGE.high:
         raise ValueError(f"{name}: must be in {SCALE_RANGE.text()} (got {value!r})")
     if key == "eccentricity" and not 0.0 <= x < ECCENTRICITY_LIMIT:

@@ -90,12 +90,19 @@ NO_EPHEMERIS.flags.writeable = False
 @njit(cache=True, error_model="numpy", inline="always")
 def unpack(params: NDArray[np.float64], eph_t0: float = 0.0, eph_dt: float = 1.0) -> tuple[float, ...]:
     """The tuple `fm` (indices F_*) of a packed parameter vector; `eph_t0`, `eph_dt` [s] place its ephemeris."""
+    return model_tuple(params, params[P_BC], eph_t0, eph_dt)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def model_tuple(params: NDArray[np.float64], bc: float, eph_t0: float, eph_dt: float) -> tuple[float, ...]:
+    """`unpack` with the ballistic coefficient `bc` [m^2/kg] in place of params[P_BC] (a spacecraft whose mass
+    changes as it burns propellant)."""
     mu, re = params[P_MU], params[P_RE]
     return (
         mu,
         1.5 * params[P_J2] * mu * re * re,
         re,
-        params[P_BC],
+        bc,
         params[P_OMEGA],
         params[P_GEODETIC],
         params[P_ZONAL],
@@ -109,6 +116,31 @@ def unpack(params: NDArray[np.float64], eph_t0: float = 0.0, eph_dt: float = 1.0
         eph_t0,
         eph_dt,
         params[P_ATM],
+    )
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def zonal_gravity_model(params: NDArray[np.float64]) -> tuple[float, ...]:
+    """The tuple `fm` of the zonal gravity of `params` alone: no drag, Sun, Moon or radiation pressure."""
+    mu, re = params[P_MU], params[P_RE]
+    return (
+        mu,
+        1.5 * params[P_J2] * mu * re * re,
+        re,
+        0.0,
+        0.0,
+        params[P_GEODETIC],
+        params[P_ZONAL],
+        params[P_J3],
+        params[P_J3 + 1],
+        params[P_J3 + 2],
+        params[P_J3 + 3],
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        1.0,
+        0.0,
     )
 
 
@@ -144,6 +176,25 @@ def above_floor(x: float, y: float, z: float, fm: tuple[float, ...], floor: floa
 
 
 @njit(cache=True, error_model="numpy", inline="always")
+def model_density(
+    x: float,
+    y: float,
+    z: float,
+    r: float,
+    inv_r: float,
+    fm: tuple[float, ...],
+    table: NDArray[np.float64],
+    t: float,
+    eph: NDArray[np.float64],
+) -> float:
+    """Density [kg/m^3] (scale 1) at (x, y, z) [m], `r` = |(x, y, z)|, `inv_r` = 1/r: from the layer `table` at
+    `density_height`, or, when fm[F_ATM] is set, NRLMSIS at time `t` [s] from the rows of the time table `eph`."""
+    if fm[F_ATM] != 0.0:
+        return msis_density(x, y, z, t, fm[F_EPH_T0], fm[F_EPH_DT], eph, EPH_ATM_COLUMN)
+    return density_kernel(density_height(x, y, z, r, inv_r, fm[F_RE], fm[F_GEO]), table)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
 def drag_terms(
     x: float,
     y: float,
@@ -169,10 +220,7 @@ def drag_terms(
     ux = vx + w * y
     uy = vy - w * x
     uz = vz
-    if fm[F_ATM] != 0.0:
-        rho = msis_density(x, y, z, t, fm[F_EPH_T0], fm[F_EPH_DT], eph, EPH_ATM_COLUMN)
-    else:
-        rho = density_kernel(density_height(x, y, z, r, inv_r, fm[F_RE], fm[F_GEO]), table)
+    rho = model_density(x, y, z, r, inv_r, fm, table, t, eph)
     c = -0.5 * rho_scale * rho * fm[F_BC] * math.sqrt(ux * ux + uy * uy + uz * uz)
     return c, ux, uy, uz
 
@@ -428,15 +476,19 @@ def energy_sma(y: NDArray[np.float64], mu: float, re: float, j2: float) -> float
     return -mu / (2.0 * j2_energy(y, mu, re, j2))
 
 
+@njit(cache=True, error_model="numpy", inline="always")
+def zonal_energy_sma(y: NDArray[np.float64], params: NDArray[np.float64]) -> float:
+    """Energy-based semi-major axis a_E = -mu / (2 E) [m] of state `y` (6,), E with the zonal potential of `params`."""
+    e = 0.5 * (y[3] * y[3] + y[4] * y[4] + y[5] * y[5]) + zonal_potential(y[0], y[1], y[2], params)
+    return -params[P_MU] / (2.0 * e)
+
+
 @njit(cache=True)
 def energy_sma_many(states: NDArray[np.float64], params: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Energy-based semi-major axis a_E = -mu / (2 E) [m] of states (N, 6), E with the zonal potential of `params`."""
+    """`zonal_energy_sma` of states (N, 6)."""
     out = np.empty(states.shape[0])
-    mu = params[P_MU]
     for i in range(states.shape[0]):
-        s = states[i]
-        e = 0.5 * (s[3] * s[3] + s[4] * s[4] + s[5] * s[5]) + zonal_potential(s[0], s[1], s[2], params)
-        out[i] = -mu / (2.0 * e)
+        out[i] = zonal_energy_sma(states[i], params)
     return out
 
 
@@ -469,6 +521,10 @@ __all__ = [
     "j2_drag_model",
     "j2_energy",
     "j2_potential",
+    "model_density",
+    "model_tuple",
     "unpack",
+    "zonal_energy_sma",
+    "zonal_gravity_model",
     "zonal_potential",
 ]

@@ -48,20 +48,18 @@ from __future__ import annotations
 import functools
 import math
 from dataclasses import dataclass, field
-from datetime import datetime, timezone
 from pathlib import Path
 from typing import Any
 
 import numpy as np
-from numba import carray, njit, types
-from numba.core import cgutils
-from numba.extending import intrinsic
+from numba import carray, njit
 from numpy.typing import NDArray
 
 from ._validation import finite_array
 from .geodesy import WGS84_A, WGS84_E2, WGS84_F, geodetic_kernel
+from .scratch import stack_pointer
 from .space_weather import history
-from .time import DAY, J2000, gmst_kernel, seconds_since_j2000, to_datetime
+from .time import DAY, gmst_kernel, seconds_since_j2000
 
 DATA_FILE = Path(__file__).resolve().parent / "data" / "nrlmsis_table.npz"
 
@@ -120,19 +118,6 @@ def geopotential(h: float, s2: float) -> float:
     """
     gamma0 = _GAMMA_E * (1.0 + _K_SOMIGLIANA * s2) / math.sqrt(1.0 - WGS84_E2 * s2)
     return gamma0 / G0 * (h - (1.0 + WGS84_F + _M_GEO - 2.0 * WGS84_F * s2) * h * h / WGS84_A + h**3 / WGS84_A**2)
-
-
-@intrinsic
-def _stack_pointer(typingctx: Any, size: Any) -> Any:
-    """A pointer to `size` (a literal) float64 on the stack of the compiled function (its entry block)."""
-    if not isinstance(size, types.IntegerLiteral):
-        return None
-    n = size.literal_value
-
-    def codegen(context: Any, builder: Any, signature: Any, args: Any) -> Any:
-        return cgutils.alloca_once(builder, context.get_value_type(types.float64), size=n)
-
-    return types.CPointer(types.float64)(size), codegen
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -263,8 +248,8 @@ def msis_density(
         ca, sa = x / rxy, y / rxy
     else:
         ca, sa = 1.0, 0.0
-    basis = carray(_stack_pointer(N_SPATIAL), (N_SPATIAL,))  # type: ignore[call-arg]  # stack scratch, no allocation
-    p = carray(_stack_pointer(N_OUT), (N_OUT,))  # type: ignore[call-arg]
+    basis = carray(stack_pointer(N_SPATIAL), (N_SPATIAL,))  # type: ignore[call-arg]  # stack scratch, no allocation
+    p = carray(stack_pointer(N_OUT), (N_OUT,))  # type: ignore[call-arg]
     spatial_into(s, c, ca, sa, basis)
     a = rows[k]
     _parameters(basis, a, rows[k + 1], col0, w, p)
@@ -281,47 +266,204 @@ def _density_points(
 
 
 # --- the temporal basis and the table -------------------------------------------------------------------------
+@njit(cache=True, error_model="numpy")
+def temporal_into(doy: float, ut_h: float, f107: float, f107a: float, ap: float, out: NDArray[np.float64]) -> None:
+    """The 156 temporal functions into `out`, of the day of year (0 at 1 January 00:00 UTC) [days], UT [h],
+    F10.7 and its 81-day mean [sfu] and daily Ap [-] (already clamped to the fitted domain).
+
+    Order: solar (1, dF, dF^2, dFa, dFa^2, dF dFa) x season (1, cos d, sin d, cos 2d, sin 2d); then
+    (1, dF, dFa) x season[:3] x UT (cos u, sin u, cos 2u, sin 2u); then the geomagnetic functions
+    (Ap/100, exp(-0.02 Ap) - 1, exp(-0.1 Ap) - 1) x (1, dFa) x season[:3] x (1, UT); dF = (F10.7 - F10.7a)/100,
+    dFa = (F10.7a - 150)/100, d and u the annual and daily phase angles.
+    """
+    d = 2.0 * math.pi * doy / 365.25
+    u = 2.0 * math.pi * ut_h / 24.0
+    df, dfa = (f107 - f107a) / 100.0, (f107a - 150.0) / 100.0
+    solar = (1.0, df, df * df, dfa, dfa * dfa, df * dfa)
+    season = (1.0, math.cos(d), math.sin(d), math.cos(2.0 * d), math.sin(2.0 * d))
+    ut = (math.cos(u), math.sin(u), math.cos(2.0 * u), math.sin(2.0 * u))
+    geomagnetic = (ap / 100.0, math.exp(-0.02 * ap) - 1.0, math.exp(-0.1 * ap) - 1.0)
+    k = 0
+    for x in solar:
+        for y in season:
+            out[k] = x * y
+            k += 1
+    for x in (1.0, df, dfa):
+        for j in range(3):
+            for z in ut:
+                out[k] = x * season[j] * z
+                k += 1
+    for g in geomagnetic:
+        for x in (1.0, dfa):
+            for j in range(3):
+                out[k] = g * x * season[j]
+                k += 1
+                for z in ut:
+                    out[k] = g * x * season[j] * z
+                    k += 1
+
+
+@njit(cache=True)
+def _temporal_many(
+    doy: NDArray[np.float64],
+    ut: NDArray[np.float64],
+    f: NDArray[np.float64],
+    fa: NDArray[np.float64],
+    a: NDArray[np.float64],
+    out: NDArray[np.float64],
+) -> None:
+    for n in range(doy.size):
+        temporal_into(doy[n], ut[n], f[n], fa[n], a[n], out[n])
+
+
 def temporal_basis(doy: Any, ut_h: Any, f107: Any, f107a: Any, ap: Any) -> NDArray[np.float64]:
-    """The 156 temporal functions, shape (..., 156), of the day of year (0 at 1 January 00:00 UTC) [days],
-    UT [h], F10.7 and its 81-day mean [sfu] and daily Ap [-] (already clamped to the fitted domain)."""
-    d = 2.0 * np.pi * np.asarray(doy, dtype=np.float64) / 365.25
-    u = 2.0 * np.pi * np.asarray(ut_h, dtype=np.float64) / 24.0
-    f, fa, a = (np.asarray(v, dtype=np.float64) for v in (f107, f107a, ap))
-    one = np.ones(np.broadcast(d, u, f, fa, a).shape)
-    d, u, f, fa, a = (np.broadcast_to(v, one.shape) for v in (d, u, f, fa, a))
-    df, dfa = (f - fa) / 100.0, (fa - 150.0) / 100.0
-    solar = [one, df, df * df, dfa, dfa * dfa, df * dfa]
-    season = [one, np.cos(d), np.sin(d), np.cos(2 * d), np.sin(2 * d)]
-    ut = [np.cos(u), np.sin(u), np.cos(2 * u), np.sin(2 * u)]
-    geomagnetic = [a / 100.0, np.exp(-0.02 * a) - 1.0, np.exp(-0.1 * a) - 1.0]
-    q = [x * y for x in solar for y in season]
-    q += [x * y * z for x in (one, df, dfa) for y in season[:3] for z in ut]
-    q += [g * x * y * z for g in geomagnetic for x in (one, dfa) for y in season[:3] for z in [one, *ut]]
-    return np.stack(q, axis=-1)
+    """The 156 temporal functions (`temporal_into`), shape (..., 156), of arrays that broadcast together."""
+    arrays = np.broadcast_arrays(*(np.asarray(v, dtype=np.float64) for v in (doy, ut_h, f107, f107a, ap)))
+    flat = [np.ascontiguousarray(v.reshape(-1)) for v in arrays]
+    out = np.empty((flat[0].size, N_TEMPORAL))
+    _temporal_many(flat[0], flat[1], flat[2], flat[3], flat[4], out)
+    return out.reshape((*arrays[0].shape, N_TEMPORAL))
 
 
-def _day_of_year(t: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """(days since 1 January 00:00 UTC of the year, UT [h]) of times `t` [s since J2000]."""
-    midnight = np.floor((t + 43200.0) / DAY) * DAY - 43200.0  # J2000 is at noon
-    ut = (t - midnight) / 3600.0
-    jan1 = np.empty_like(t)
-    cache: dict[int, float] = {}
-    for i, m in enumerate(midnight):
-        year = to_datetime(m).year
-        if year not in cache:
-            cache[year] = (datetime(year, 1, 1, tzinfo=timezone.utc) - J2000).total_seconds()
-        jan1[i] = cache[year]
-    return (t - jan1) / DAY, ut
+@njit(cache=True, error_model="numpy")
+def day_of_year(t: float) -> tuple[float, float]:
+    """(days since 1 January 00:00 UTC of the year, UT [h]) at `t` [s since J2000, UTC without leap seconds].
+
+    The year from the day count by the civil-from-days algorithm of the proleptic Gregorian calendar
+    (H. Hinnant, "chrono-compatible low-level date algorithms").
+    """
+    days = math.floor((t + 43200.0) / DAY)  # whole days since 2000-01-01 00:00 UTC (J2000 is at noon)
+    ut = (t + 43200.0 - days * DAY) / 3600.0
+    z = days + 10957 + 719468  # days since 0000-03-01
+    era = (z if z >= 0 else z - 146096) // 146097
+    doe = z - era * 146097
+    yoe = (doe - doe // 1460 + doe // 36524 - doe // 146096) // 365
+    doy_march = doe - (365 * yoe + yoe // 4 - yoe // 100)  # day of the year starting 1 March
+    year = yoe + era * 400 + (1 if doy_march >= 306 else 0)
+    # 1 January of `year`, as days since 2000-01-01 (days_from_civil for month 1, day 1)
+    y = year - 1
+    era1 = (y if y >= 0 else y - 399) // 400
+    yoe1 = y - era1 * 400
+    doe1 = yoe1 * 365 + yoe1 // 4 - yoe1 // 100 + 306
+    jan1 = era1 * 146097 + doe1 - 719468 - 10957
+    return (days - jan1) + ut / 24.0, ut
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def clamp_indices(f107: float, f107a: float, ap: float) -> tuple[float, float, float]:
+    """(F10.7, F10.7a, Ap) clamped to the fitted domain (F10.7 also within DF_MAX of F10.7a)."""
+    fa = min(max(f107a, F107_MIN), F107_MAX)
+    f = min(max(f107, F107_MIN), F107_MAX)
+    f = min(max(f, fa - DF_MAX), fa + DF_MAX)
+    return f, fa, min(max(ap, 0.0), AP_MAX)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _interp_days(x: float, series: NDArray[np.float64]) -> float:
+    """`series` (one value per day, at its noon) at fractional day index `x`, linear, held beyond the ends."""
+    n = series.shape[0]
+    if x <= 0.0:
+        return series[0]
+    if x >= n - 1:
+        return series[n - 1]
+    k = math.floor(x)
+    w = x - k
+    return series[k] + w * (series[k + 1] - series[k])
+
+
+@njit(cache=True, error_model="numpy")
+def history_indices(t: float, first_day_s: float, daily: NDArray[np.float64]) -> tuple[float, float, float]:
+    """(F10.7 of the previous day, F10.7a, daily Ap) at `t` [s since J2000], from `daily` (3, days): the
+    history's F10.7, F10.7a and Ap, day 0 starting at `first_day_s`; linear between the days' noons, held
+    beyond the first and last, clamped to the fitted domain (`clamp_indices`)."""
+    x = (t - first_day_s) / DAY - 0.5  # fractional day index, 0 at the first day's noon
+    return clamp_indices(_interp_days(x - 1.0, daily[0]), _interp_days(x, daily[1]), _interp_days(x, daily[2]))
+
+
+@njit(cache=True, error_model="numpy", fastmath={"reassoc", "contract"})
+def row_into(
+    t: float,
+    f107: float,
+    f107a: float,
+    ap: float,
+    w_by_time: NDArray[np.float64],
+    ao_shape: NDArray[np.float64],
+    out: NDArray[np.float64],
+) -> None:
+    """One coefficient row (ROW_LENGTH,) for `msis_density` at `t` [s since J2000] and clamped indices.
+
+    Contracts the temporal functions with the fit (`w_by_time` (156, 704), [q, i * 44 + j]), then turns the
+    (cos, sin)(m LST) pairs into right ascension: LST angle = RA - phi, phi = GMST - UT angle (the mean Sun's
+    right ascension + pi, slow). The anomalous-O shape follows.
+    """
+    q = carray(stack_pointer(N_TEMPORAL), (N_TEMPORAL,))  # type: ignore[call-arg]
+    acc = carray(stack_pointer(N_COEF), (N_COEF,))  # type: ignore[call-arg]  # contiguous, unaliased: vectorises
+    doy, ut = day_of_year(t)
+    temporal_into(doy, ut, f107, f107a, ap, q)
+    for c in range(N_COEF):
+        acc[c] = 0.0
+    for k in range(N_TEMPORAL):
+        qk = q[k]
+        wk = w_by_time[k]
+        for c in range(N_COEF):
+            acc[c] += qk * wk[c]
+    for c in range(N_COEF):
+        out[c] = acc[c]
+    phi = gmst_kernel(t) - 2.0 * math.pi * ut / 24.0
+    j = 8  # the m = 0 functions come first (n = 0..7)
+    for m in range(1, 4):
+        cm, sm = math.cos(m * phi), math.sin(m * phi)
+        for _n in range(m, 8):
+            for i in range(N_OUT):
+                o = i * N_SPATIAL + j
+                a_c, b_s = out[o], out[o + 1]
+                out[o] = a_c * cm - b_s * sm
+                out[o + 1] = a_c * sm + b_s * cm
+            j += 2
+    for k in range(N_AO):
+        out[N_COEF + k] = ao_shape[k]
+
+
+@njit(cache=True)
+def _rows_many(
+    ts: NDArray[np.float64],
+    idx: NDArray[np.float64],
+    w_by_time: NDArray[np.float64],
+    ao_shape: NDArray[np.float64],
+    out: NDArray[np.float64],
+) -> None:
+    for n in range(ts.size):
+        row_into(ts[n], idx[0, n], idx[1, n], idx[2, n], w_by_time, ao_shape, out[n])
+
+
+@njit(cache=True)
+def _history_many(ts: NDArray[np.float64], first_day_s: float, daily: NDArray[np.float64], out: NDArray[np.float64]):  # type: ignore[no-untyped-def]
+    for n in range(ts.size):
+        out[0, n], out[1, n], out[2, n] = history_indices(ts[n], first_day_s, daily)
+
+
+@njit(cache=True)
+def _clamp_many(idx: NDArray[np.float64]) -> None:
+    for n in range(idx.shape[1]):
+        idx[0, n], idx[1, n], idx[2, n] = clamp_indices(idx[0, n], idx[1, n], idx[2, n])
 
 
 def _clamped(
     shape: tuple[int, ...], f107: Any, f107a: Any, ap: Any
 ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
-    """(F10.7, F10.7a, Ap) broadcast to `shape` and clamped to the fitted domain (F10.7 within DF_MAX of F10.7a)."""
-    fa = np.clip(np.broadcast_to(np.asarray(f107a, dtype=np.float64), shape), F107_MIN, F107_MAX)
-    f = np.clip(np.broadcast_to(np.asarray(f107, dtype=np.float64), shape), F107_MIN, F107_MAX)
-    a = np.clip(np.broadcast_to(np.asarray(ap, dtype=np.float64), shape), 0.0, AP_MAX)
-    return np.clip(f, fa - DF_MAX, fa + DF_MAX), fa, a
+    """(F10.7, F10.7a, Ap) broadcast to `shape` and clamped to the fitted domain (`clamp_indices`)."""
+    idx = np.stack([np.broadcast_to(np.asarray(v, dtype=np.float64), shape).reshape(-1) for v in (f107, f107a, ap)])
+    _clamp_many(idx)
+    return idx[0].reshape(shape), idx[1].reshape(shape), idx[2].reshape(shape)
+
+
+@functools.cache
+def daily_indices() -> NDArray[np.float64]:
+    """The history's (F10.7, F10.7a, Ap) as one (3, days) array for `history_indices`."""
+    h = history()
+    out = np.ascontiguousarray(np.stack([h.f107, h.f107a, h.ap]))
+    out.flags.writeable = False
+    return out
 
 
 def _fixed_index(name: str, value: Any, low: float, high: float) -> float:
@@ -347,23 +489,10 @@ def _load() -> dict[str, Any]:
     return out
 
 
-def _pair_rotation() -> tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.float64]]:
-    """Indices of the (cos, sin) pairs among the spatial functions and their order m."""
-    cos_idx, sin_idx, orders = [], [], []
-    j = 0
-    for m in range(4):
-        for _n in range(m, 8):
-            if m == 0:
-                j += 1
-            else:
-                cos_idx.append(j)
-                sin_idx.append(j + 1)
-                orders.append(m)
-                j += 2
-    return np.array(cos_idx), np.array(sin_idx), np.array(orders, dtype=np.float64)
-
-
-_COS, _SIN, _ORDER = _pair_rotation()
+def fit_arrays() -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """The fit for `row_into`: coefficients (156, 704) by temporal function, and the anomalous-O shape (141,)."""
+    data = _load()
+    return data["W_by_time"], np.ascontiguousarray(data["ao_shape"], dtype=np.float64)
 
 
 @dataclass(frozen=True)
@@ -403,20 +532,17 @@ class NRLMSISTable:
         (the previous day's for F10.7), held beyond the first and last; ValueError
         for a time outside the history's days.
         """
-        ts = np.atleast_1d(np.asarray(t, dtype=np.float64))
-        out = []
+        ts = np.ascontiguousarray(np.atleast_1d(np.asarray(t, dtype=np.float64)))
+        idx = np.empty((3, ts.size))
         if None in self._fixed:
             hist = history()
-            x = (ts - hist.first_day_s) / DAY - 0.5  # fractional day index, 0 at the first day's noon
             hist.day_index(float(ts.min()), "when")  # ValueError naming the covered days
             hist.day_index(float(ts.max()), "when")  # (values are held beyond the first and last noons)
-            days = np.arange(hist.f107.size, dtype=np.float64)
-        for fixed, series, shift in zip(self._fixed, ("f107", "f107a", "ap"), (1.0, 0.0, 0.0), strict=True):
+            _history_many(ts.reshape(-1), hist.first_day_s, daily_indices(), idx)
+        for k, fixed in enumerate(self._fixed):
             if fixed is not None:
-                out.append(np.full(ts.shape, fixed))
-            else:
-                out.append(np.interp(x - shift, days, getattr(hist, series)))
-        return _clamped(ts.shape, *out)
+                idx[k] = fixed
+        return _clamped(ts.shape, idx[0], idx[1], idx[2])
 
     def coefficient_rows(self, t: Any, f107: Any = None, f107a: Any = None, ap: Any = None) -> NDArray[np.float64]:
         """Rows (n, ROW_LENGTH) for `msis_density` at times `t` [s since J2000]: the coefficients of the spatial
@@ -427,20 +553,10 @@ class NRLMSISTable:
         ts = np.atleast_1d(np.asarray(t, dtype=np.float64))
         given = f107 is not None or f107a is not None or ap is not None
         f, fa, a = _clamped(ts.shape, f107, f107a, ap) if given else self.indices(ts)
-        doy, ut = _day_of_year(ts)
         data = _load()
-        # parameter-major coefficients: coef[:, i, j] = sum_q Q_q W[j, q, i]
-        coef = (temporal_basis(doy, ut, f, fa, a) @ data["W_by_time"]).reshape(ts.size, N_OUT, N_SPATIAL)
-        # local solar time angle = right ascension - phi, phi = GMST - UT angle (slow: the mean Sun's RA + pi)
-        phi = np.array([gmst_kernel(float(x)) for x in ts]) - 2.0 * np.pi * ut / 24.0
-        mphi = _ORDER[None, None, :] * phi[:, None, None]
-        cm, sm = np.cos(mphi), np.sin(mphi)
-        a_c, b_s = coef[:, :, _COS].copy(), coef[:, :, _SIN].copy()
-        coef[:, :, _COS] = a_c * cm - b_s * sm
-        coef[:, :, _SIN] = a_c * sm + b_s * cm
         rows = np.empty((ts.size, ROW_LENGTH))
-        rows[:, :N_COEF] = coef.reshape(ts.size, N_COEF)
-        rows[:, N_COEF:] = data["ao_shape"][None, :]
+        idx = np.ascontiguousarray(np.stack([f, fa, a]).reshape(3, -1))
+        _rows_many(ts.reshape(-1), idx, data["W_by_time"], data["ao_shape"], rows)
         return rows
 
     def density_at(self, when: Any, r_eci: Any, *, f107: Any = None, f107a: Any = None, ap: Any = None) -> Any:

@@ -17,7 +17,8 @@ SEEDS = 20
 
 @pytest.fixture(scope="module")
 def results() -> dict[str, dict]:  # type: ignore[type-arg]
-    return {name: run_episodes(Policy(name, cls()), SEEDS, 1000, {})["summary"] for name, cls in CONTROLLERS.items()}
+    laws = {name: cls for name, cls in CONTROLLERS.items() if "OrbitKeep-v0" in cls.tasks}
+    return {name: run_episodes(Policy(name, cls()), SEEDS, 1000, {})["summary"] for name, cls in laws.items()}
 
 
 @pytest.mark.parametrize("name", ["deadband", "feedback"])
@@ -46,7 +47,7 @@ def test_predict_follows_the_sb3_interface() -> None:
         batch, _ = ctrl.predict(np.stack([obs, -obs]))
         assert batch.shape == (2, 3) and batch[0, 1] > 0 and batch[1, 1] == 0
     assert np.array_equal(NoOp().predict(obs)[0], np.zeros(3, dtype=np.float32))
-    with pytest.raises(ValueError, match=r"observation: expected shape \(10,\) or \(n, 10\)"):
+    with pytest.raises(ValueError, match=r"observation: expected shape \(k,\) or \(n, k\) with k >= 10"):
         Deadband().predict(np.zeros(4))
 
 

@@ -275,5 +275,8 @@ def test_bad_model_inputs_fail_cleanly(tmp_path: Path, files: tuple[str, ...], m
 def test_unknown_policy_name_fails_cleanly(tmp_path: Path) -> None:
     out = tmp_path / "eval"
     done = _run([*EVALUATE, "--policy", "pid", "--out", str(out)])
-    assert done.returncode == 2 and "--policy 'pid': not a controller (noop, deadband, feedback)" in done.stderr
+    assert (
+        done.returncode == 2
+        and "--policy 'pid': not a controller (noop, deadband, feedback, slot_deadband)" in done.stderr
+    )
     assert not out.exists()

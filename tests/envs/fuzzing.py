@@ -14,16 +14,17 @@ from __future__ import annotations
 
 import math
 from collections import Counter
+from datetime import date, timedelta
 from typing import Any
 
 import numpy as np
 from hypothesis import strategies as st
 
-from orbit_gym.envs import RESET_OPTIONS, OrbitKeepVectorEnv, parameter_names
-from orbit_gym.envs.config import ATMOSPHERES, FLAGS, RANGES, SCALE_RANGE
+from orbit_gym.envs import RESET_OPTIONS, OrbitKeepVectorEnv, SlotKeepConfig, parameter_names
+from orbit_gym.envs.config import ATMOSPHERES, FLAGS, PAIRS, RANGES, SCALE_RANGE
 
 INVALID: tuple[Any, ...] = (math.nan, -math.inf, -1.0, 1e300, 5e-324, "500", True, None, (1.0,))
-NAMES = (*parameter_names(), "options", "unknown parameter", "action")
+NAMES = (*parameter_names(SlotKeepConfig), "options", "unknown parameter", "action")
 
 
 def inside(name: str) -> st.SearchStrategy[float]:
@@ -66,11 +67,26 @@ def env_kwargs(draw: st.DrawFn) -> dict[str, Any]:
     for name in FLAGS:
         kwargs[name] = draw(st.booleans())
     kwargs["atmosphere"] = draw(st.sampled_from(ATMOSPHERES))
+    if draw(st.integers(0, 3)) < 3 and (kwargs["atmosphere"] == "nrlmsis" or kwargs["third_bodies"]):
+        days = math.ceil(kwargs.get("episode_days", 10.0)) + 60
+        latest = max(date(2025, 7, 1) - timedelta(days=min(days, 30_000)), date(1957, 10, 2))
+        first = draw(st.dates(date(1957, 10, 2), latest))  # a calendar the episodes fit in (else refused)
+        kwargs["start_date_range"] = (first.isoformat(), (first + timedelta(days=draw(st.integers(0, 60)))).isoformat())
+        if kwargs["atmosphere"] == "nrlmsis":
+            kwargs["geodetic_height"] = True
+    if draw(st.booleans()):
+        kwargs["zonal_degree"] = draw(st.integers(2, 6))
+    if draw(st.booleans()):
+        lo = draw(st.floats(0.01, 240.0))
+        kwargs["outage_hours"] = (lo, draw(st.floats(lo, 240.0)))
+    if draw(st.booleans()):
+        lo = draw(st.floats(0.0, 1.0))
+        kwargs["initial_charge_range"] = (lo, draw(st.floats(lo, 1.0)))
     if draw(st.booleans()):
         lo = draw(st.floats(SCALE_RANGE.low, SCALE_RANGE.high))
         kwargs["density_scale_range"] = (lo, draw(st.floats(lo, SCALE_RANGE.high)))
     if draw(st.integers(0, 9)) == 9:  # now and then one invalid value
-        name = draw(st.sampled_from([*RANGES, *FLAGS, "integrator", "density_scale_range", "no_such_kwarg"]))
+        name = draw(st.sampled_from([*RANGES, *FLAGS, *PAIRS, "integrator", "zonal_degree", "no_such_kwarg"]))
         kwargs[name] = draw(st.sampled_from(INVALID))
     return kwargs
 
@@ -89,11 +105,19 @@ def reset_options(draw: st.DrawFn) -> dict[str, Any] | None:
                 options[key] = draw(st.floats(SCALE_RANGE.low, SCALE_RANGE.high))
             elif key == "eccentricity":
                 options[key] = draw(st.floats(0.0, 0.05))
+            elif key == "start_date":
+                options[key] = draw(st.dates(date(1950, 1, 1), date(2030, 1, 1))).isoformat()
+            elif key in ("thrust_scale", "battery_charge_fraction"):
+                options[key] = draw(st.floats(-0.5, 1.5))
             else:
                 options[key] = draw(st.floats(-10.0, 10.0))
     if draw(st.integers(0, 9)) == 9:
         options[draw(st.sampled_from([*RESET_OPTIONS, "solar_flux"]))] = draw(st.sampled_from(INVALID))
     return options
+
+
+SINGLE = {"single": "OrbitKeep-v0", "realistic": "OrbitKeepRealistic-v0", "slot": "SlotKeep-v0"}
+"""fuzz kinds that run one env through gym.make, and their task"""
 
 
 def refused_with_a_name(exc: ValueError) -> bool:
@@ -131,16 +155,17 @@ def fuzz(
     counts: Counter[str] | None = None,
     invalid_actions: bool = False,
 ) -> int:
-    """One case: "single" (gym.make) or "vector3" / "vector64" (the native env, 64 on the parallel kernel).
+    """One case: "single" (gym.make), "vector3" / "vector64" (the native env, 64 on the parallel kernel), or
+    "realistic" / "slot" (gym.make of OrbitKeepRealistic-v0 / SlotKeep-v0, the kwargs over their defaults).
 
     Returns the steps taken (at most `step_budget` satellite-substeps' worth of work); tallies into `counts`.
     """
     counts = Counter() if counts is None else counts
     try:
-        if kind == "single":
+        if kind in SINGLE:
             import gymnasium as gym
 
-            env: Any = gym.make("OrbitKeep-v0", disable_env_checker=True, **kwargs)
+            env: Any = gym.make(SINGLE[kind], disable_env_checker=True, **kwargs)
             space, shape, config = env.observation_space, (3,), env.unwrapped.config
         else:
             n = int(kind.removeprefix("vector"))
@@ -153,7 +178,7 @@ def fuzz(
         counts[f"refused: {str(exc).split(':')[0][:40]}"] += 1
         return 0
     counts[f"configurations run ({kind})"] += 1
-    rows = 1 if kind == "single" else shape[0]
+    rows = 1 if kind in SINGLE else shape[0]
     steps = max(3, step_budget // (config.substeps * rows))
     rng = np.random.default_rng(seed)
     try:
@@ -175,7 +200,7 @@ def fuzz(
         check(space, obs, reward, info)
         counts["terminations"] += int(np.sum(terminated))
         counts["satellite-steps"] += rows
-        if kind == "single" and (terminated or truncated):
+        if kind in SINGLE and (terminated or truncated):
             obs, info = env.reset()
             check(space, obs, 0.0, info)
     env.close()

@@ -46,3 +46,13 @@ def all_finite(obs: Any, reward: Any, info: dict[str, Any]) -> bool:
     values = [np.asarray(obs, dtype=np.float64), np.asarray(reward, dtype=np.float64)]
     values += [np.asarray(v, dtype=np.float64) for k, v in info.items() if not k.startswith("_")]
     return all(bool(np.all(np.isfinite(v))) for v in values)
+
+
+def lock_step_actions(steps: int, n: int) -> np.ndarray:
+    """Env 0 burns prograde (terminates), 1 coasts (truncates), 2 random, 3 burns retrograde (terminates)."""
+    rng = np.random.default_rng(1)
+    a = np.zeros((steps, n, 3), dtype=np.float32)
+    a[:, 0, 1] = 1.0
+    a[:, 2] = rng.uniform(-1, 1, (steps, 3))
+    a[:, 3, 1] = -1.0
+    return a

@@ -15,7 +15,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from orbit_gym.envs import parameter_names
-from orbit_gym.envs.config import FLAGS, RANGES
+from orbit_gym.envs.config import FLAGS, PAIRS, RANGES
 
 from .fuzzing import env_kwargs, fuzz, reset_options
 
@@ -39,14 +39,27 @@ def test_vector_env_fuzz(kwargs: dict[str, Any], options: dict[str, Any] | None,
     fuzz(kind, kwargs, options, seed, 20000, TALLY, invalid_actions=True)
 
 
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(kwargs=env_kwargs(), options=reset_options(), seed=st.integers(0, 2**31 - 1))
+def test_realistic_task_fuzz(kwargs: dict[str, Any], options: dict[str, Any] | None, seed: int) -> None:
+    fuzz("realistic", kwargs, options, seed, 6000, TALLY, invalid_actions=True)
+
+
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(kwargs=env_kwargs(), options=reset_options(), seed=st.integers(0, 2**31 - 1))
+def test_slot_task_fuzz(kwargs: dict[str, Any], options: dict[str, Any] | None, seed: int) -> None:
+    fuzz("slot", kwargs, options, seed, 6000, TALLY, invalid_actions=True)
+
+
 def test_the_fuzzers_ran_valid_configurations_of_both_kinds() -> None:
     # Runs after the two fuzz tests (file order): the fuzzing must not be vacuous (~half the drawn
     # configurations are valid; the rest check the refusals).
     assert TALLY["configurations run (single)"] >= 20 and TALLY["configurations run (vector64)"] >= 5, TALLY
+    assert TALLY["configurations run (slot)"] >= 5 and TALLY["configurations run (realistic)"] >= 5, TALLY
     assert TALLY["configurations refused"] >= 10 and TALLY["steps"] >= 10_000, TALLY
 
 
 def test_the_fuzz_space_is_the_documented_one() -> None:
     # Every numeric kwarg has a range the fuzzers draw from; the rest are flags and choices.
-    others = {*FLAGS, "atmosphere", "integrator", "density_scale_range"}
+    others = {*FLAGS, *PAIRS, "atmosphere", "integrator", "zonal_degree"}
     assert set(RANGES) | others == set(parameter_names())

@@ -40,8 +40,9 @@ def test_spaces_and_registration() -> None:
     assert env.action_space == gym.spaces.Box(-1.0, 1.0, (3,), np.float32)
     assert env.observation_space.dtype == np.float32
     assert np.all(np.isfinite(env.observation_space.low)) and np.all(np.isfinite(env.observation_space.high))
-    assert env.spec is not None and env.spec.max_episode_steps == 1440
-    assert isinstance(env.unwrapped, OrbitKeepEnv)
+    # the env truncates itself at episode_days (one source of the horizon): no TimeLimit in the registry
+    assert env.spec is not None and env.spec.max_episode_steps is None
+    assert isinstance(env.unwrapped, OrbitKeepEnv) and env.unwrapped.max_episode_steps == 1440
 
 
 def test_make_with_module_prefix_works_without_prior_import() -> None:
@@ -60,10 +61,10 @@ def test_import_orbit_gym_before_gymnasium_registers() -> None:
         "import sys, orbit_gym\n"
         "assert 'gymnasium' not in sys.modules\n"
         "import gymnasium as gym\n"
-        "print(gym.spec('OrbitKeep-v0').max_episode_steps)"
+        "print(*sorted(i for i in gym.registry if i in orbit_gym.ENV_IDS))"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    assert out.stdout.strip() == "1440"
+    assert out.stdout.split() == ["OrbitKeep-v0", "OrbitKeepRealistic-v0", "SlotKeep-v0"]
 
 
 def test_same_seed_is_bit_identical_over_1000_steps_and_seeds_differ() -> None:
@@ -249,7 +250,9 @@ def test_random_kwargs_and_actions_keep_observations_in_their_space(kwargs: dict
 
 def test_the_docstring_lists_every_info_key() -> None:
     from orbit_gym.envs import OrbitKeepEnv
-    from orbit_gym.envs.kernel import INFO_KEYS
+    from orbit_gym.envs.spec import ORBIT_KEEP
+
+    INFO_KEYS = ORBIT_KEEP.info_keys
 
     doc = OrbitKeepEnv.__doc__ or ""
     section = doc.split("## Info", 1)[1].split("## Arguments", 1)[0]

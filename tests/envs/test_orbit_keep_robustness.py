@@ -15,7 +15,8 @@ import numpy as np
 import pytest
 
 from orbit_gym.envs import OrbitKeepVectorEnv
-from orbit_gym.envs.kernel import I_TERMINATED, OK, S_DV, S_TIME, step_one
+from orbit_gym.envs.kernel import step_one
+from orbit_gym.envs.layout import I_TERMINATED, OK, S_DV, S_TIME
 from orbit_gym.physics import R_EARTH, rtn_matrix, rv_to_coe
 
 from .helpers import NOMINAL, ZERO, all_finite, make
@@ -65,7 +66,9 @@ def test_a_step_that_breaks_down_is_undone_and_terminates() -> None:
     sim, obs, info = u._sim, u._obs, u._info
     before = sim.copy()
     absurd = np.array([[0.0, 1e300, 1e5]])
-    assert step_one(sim, np.array([0.0, 1.0, 0.0]), u._cfg, absurd, obs, info) == OK
+    p = u._packed
+    args = (u._cfg, absurd, u._eph, p.w_by_time, p.ao_shape, p.daily, obs, info)
+    assert step_one(sim, np.array([0.0, 1.0, 0.0]), *args) == OK
     assert info[I_TERMINATED] == 1.0 and np.all(np.isfinite(obs)) and np.all(np.isfinite(info))
     assert np.array_equal(sim[0:6], before[0:6]) and sim[S_TIME] == 0.0 and sim[S_DV] == 0.0
     assert u.observation_space.contains(obs)
@@ -206,7 +209,7 @@ def test_human_rendering_releases_its_figures() -> None:
         ({"band_m": [500.0]}, r"band_m: must be a real number"),
         ({"target_altitude_km": 1e300}, r"target_altitude_km: must be in \(0, 2000\] km"),
         ({"j2": 1}, r"j2: must be True or False \(got 1\)"),
-        ({"atmosphere": 0}, r"atmosphere: must be one of \('piecewise', 'exponential'\)"),
+        ({"atmosphere": 0}, r"atmosphere: must be one of \('piecewise', 'exponential', 'nrlmsis'\)"),
         ({"density_scale_range": 2.0}, r"density_scale_range: must be a pair"),
         ({"density_scale_range": ("1", "2")}, r"density_scale_range\[0\]: must be a real number"),
     ],

@@ -11,17 +11,13 @@ from gymnasium.wrappers.vector import RecordEpisodeStatistics
 
 from orbit_gym.envs import OrbitKeepVectorEnv
 
+from .helpers import lock_step_actions
+
 N, HORIZON = 4, 30
 
 
 def _actions(steps: int, n: int = N) -> np.ndarray:
-    """Env 0 burns prograde (terminates), 1 coasts (truncates), 2 random, 3 burns retrograde (terminates)."""
-    rng = np.random.default_rng(1)
-    a = np.zeros((steps, n, 3), dtype=np.float32)
-    a[:, 0, 1] = 1.0
-    a[:, 2] = rng.uniform(-1, 1, (steps, 3))
-    a[:, 3, 1] = -1.0
-    return a
+    return lock_step_actions(steps, n)
 
 
 def _assert_infos_equal(native: dict[str, Any], reference: dict[str, Any]) -> None:
@@ -191,7 +187,7 @@ def test_bad_vector_arguments_fail() -> None:
         ValueError, match=r"autoreset_mode: must be AutoresetMode\.NEXT_STEP or AutoresetMode\.SAME_STEP"
     ):
         OrbitKeepVectorEnv(2, autoreset_mode="disabled")
-    with pytest.raises(ValueError, match="max_episode_steps: must be an integer >= 1"):
+    with pytest.raises(ValueError, match="max_episode_steps: must be None or an integer >= 1"):
         OrbitKeepVectorEnv(2, max_episode_steps=0)
     with pytest.raises(ValueError, match=r"band_m: must be in \[1, 100000\] m"):
         gym.make_vec("OrbitKeep-v0", num_envs=2, band_m=-1.0)

@@ -1,0 +1,1 @@
+"""The tasks: each one module holding its observation, reward and termination kernels (`band`, `slot`)."""
