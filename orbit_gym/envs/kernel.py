@@ -208,7 +208,7 @@ def reset_one(  # type: ignore[no-untyped-def]
         # the slot: on the circular target orbit in the satellite's plane, D_SLOT behind the satellite
         lag = draws[D_SLOT] / cfg[C_A_TARGET]
         place_on_orbit(sim[S_REF : S_REF + 6], cfg, cfg[C_A_TARGET], 0.0, draws[D_RAAN], 0.0, draws[D_ARG_LAT] - lag)
-    spacecraft.refresh_window(sim, eph, cfg, w_by_time, ao_shape, daily)
+    spacecraft.refresh_window(sim, eph, cfg, w_by_time, ao_shape, daily, 0.0)
     sim[S_SUNLIT] = spacecraft.sunlight(sim, sim[0:6], 0.0, cfg, eph)
     _finish(sim, cfg, table, eph, daily, 0.0, False, obs, info, True)
 
@@ -226,11 +226,11 @@ def step_one(  # type: ignore[no-untyped-def]
     norm = math.sqrt(u0 * u0 + u1 * u1 + u2 * u2)
     if norm > 1.0:
         u0, u1, u2 = u0 / norm, u1 / norm, u2 / norm
-    spacecraft.refresh_window(sim, eph, cfg, w_by_time, ao_shape, daily)
-    step_dv, fell = spacecraft.advance(sim, u0, u1, u2, cfg, table, eph)
+    t_start = sim[S_TIME]
+    step_dv, fell, taken = spacecraft.advance(sim, u0, u1, u2, cfg, table, eph, w_by_time, ao_shape, daily)
     sim[S_SUNLIT] = spacecraft.sunlight(sim, sim[0:6], sim[S_TIME], cfg, eph)
     if int(cfg[C_TASK]) == TASK_SLOT:
-        slot.move_slot(sim, cfg, table, eph)
+        slot.move_slot(sim, cfg, table, eph, t_start, taken)
     _finish(sim, cfg, table, eph, daily, step_dv, fell, obs, info, False)
     return OK
 

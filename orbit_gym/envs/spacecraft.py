@@ -140,12 +140,14 @@ def refresh_window(
     w_by_time: NDArray[np.float64],
     ao_shape: NDArray[np.float64],
     daily: NDArray[np.float64],
+    t: float,
 ) -> None:
-    """Move the window so that it covers this decision step: rows at hours k0 .. k0 + 4 since reset,
-    k0 = floor(t / 1 h) - 1, reusing the rows it already holds (about one new row per simulated hour)."""
+    """Move the window so that it covers an integrator step (shorter than an hour) from `t` [s since reset]:
+    rows at hours k0 .. k0 + 4, k0 = floor(t / 1 h) - 1, reusing the rows it already holds (about one new
+    row per simulated hour)."""
     if cfg[C_EPHEMERIS] == 0.0:
         return
-    k0 = math.floor(sim[S_TIME] / EPHEMERIS_STEP) - 1.0
+    k0 = math.floor(t / EPHEMERIS_STEP) - 1.0
     shift = k0 - sim[S_EPH_K]
     if shift == 0.0:
         return
@@ -230,11 +232,15 @@ def advance(
     cfg: NDArray[np.float64],
     table: NDArray[np.float64],
     eph: NDArray[np.float64],
-) -> tuple[float, bool]:
+    w_by_time: NDArray[np.float64],
+    ao_shape: NDArray[np.float64],
+    daily: NDArray[np.float64],
+) -> tuple[float, bool, int]:
     """One decision interval under the RTN command (u0, u1, u2) (clipped, |u| <= 1): returns (delta-v
-    delivered [m/s], whether the satellite fell below the floor). Updates the state, mass, time, battery,
-    delta-v and drag delta-v sums and the last applied thrust in `sim`. The ephemeris window must cover
-    the step (`refresh_window`)."""
+    delivered [m/s], whether the satellite fell below the floor, integrator steps taken). Updates the
+    state, mass, time, battery, delta-v and drag delta-v sums and the last applied thrust in `sim`, and
+    moves the ephemeris window along (`refresh_window`, each substep: a decision may be hours long)."""
+    refresh_window(sim, eph, cfg, w_by_time, ao_shape, daily, sim[S_TIME])
     norm = math.sqrt(u0 * u0 + u1 * u1 + u2 * u2)
     if norm < cfg[C_MIN_THROTTLE]:
         norm = 0.0
@@ -269,6 +275,8 @@ def advance(
     taken = 0
     for k in range(n_sub):
         t = t_start + k * h
+        if k > 0:
+            refresh_window(sim, eph, cfg, w_by_time, ao_shape, daily, t)
         f = norm
         if f > 0.0 and _in_outage(sim, cfg, t):
             f = 0.0
@@ -330,4 +338,4 @@ def advance(
     sim[S_LAST] = u0 * applied
     sim[S_LAST + 1] = u1 * applied
     sim[S_LAST + 2] = u2 * applied
-    return step_dv, fell
+    return step_dv, fell, taken

@@ -30,13 +30,14 @@ def _run(env: gym.Env, action: np.ndarray, steps: int) -> list[dict[str, Any]]:
     return infos
 
 
-def test_density_is_nrlmsis_at_the_spacecraft_for_the_episode_dates() -> None:
-    env = gym.make("OrbitKeepRealistic-v0", **CALM)
+@pytest.mark.parametrize("decision_s", [600.0, 7200.0])  # a decision longer than the rows' hour, too
+def test_density_is_nrlmsis_at_the_spacecraft_for_the_episode_dates(decision_s: float) -> None:
+    env = gym.make("OrbitKeepRealistic-v0", **CALM, decision_interval_s=decision_s, band_m=2000.0)
     env.reset(seed=3, options={**PINNED, "start_date": "2024-05-10"})
     msis = NRLMSISTable()
     epoch = seconds_since_j2000("2024-05-10")
     for _ in range(6):
-        info = _run(env, ZERO, 7)[-1]
+        info = _run(env, ZERO, 7 if decision_s < 1000 else 1)[-1]
         r = env.unwrapped._sim[0:3].copy()
         # the env's density at its end state, against the atmosphere evaluated at that place and time
         want = float(msis.density_at(epoch + info["sim_time_s"], r)) * info["density_scale"]

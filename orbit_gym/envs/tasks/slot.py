@@ -53,7 +53,6 @@ from ..layout import (
     S_A_PREV,
     S_REF,
     S_SLOT_PREV,
-    S_TIME,
 )
 from .band import clip, observe_orbit, penalties
 
@@ -85,15 +84,16 @@ def slot_error(ref: NDArray[np.float64], y: NDArray[np.float64]) -> float:
 
 
 @njit(cache=True, error_model="numpy")
-def move_slot(sim: NDArray[np.float64], cfg: NDArray[np.float64], table: NDArray[np.float64], eph) -> None:  # type: ignore[no-untyped-def]
-    """Propagate the slot over the decision interval that just ended (zonal gravity, same integrator)."""
-    n_sub = int(cfg[C_NSUB])
-    h = cfg[C_DT] / n_sub
+def move_slot(sim, cfg, table, eph, t_start: float, steps: int) -> None:  # type: ignore[no-untyped-def]
+    """Propagate the slot by the `steps` integrator steps the satellite took from `t_start` [s] (zonal
+    gravity, the same integrator and step; fewer than a decision's when the satellite fell). The slot's
+    gravity is static, so the time window plays no part."""
+    if steps == 0:
+        return
+    h = cfg[C_DT] / int(cfg[C_NSUB])
     fm = zonal_gravity_model(cfg[C_PARAMS:])
-    t = sim[S_TIME] - cfg[C_DT]
-    integrate(
-        sim[S_REF : S_REF + 6], n_sub, h, int(cfg[C_METHOD]), fm, table, 1.0, 0.0, 0.0, 0.0, True, -cfg[C_RE], t, eph
-    )
+    ref = sim[S_REF : S_REF + 6]
+    integrate(ref, steps, h, int(cfg[C_METHOD]), fm, table, 1.0, 0.0, 0.0, 0.0, True, -cfg[C_RE], t_start, eph)
 
 
 @njit(cache=True, error_model="numpy")
