@@ -1,8 +1,12 @@
-"""Evaluate policies side by side on the same pinned OrbitKeep-v0 scenarios.
+"""Evaluate policies side by side on the same pinned scenarios of a task.
 
     python agents/evaluate.py --policy deadband --policy feedback --policy agents/pretrained --out eval/
+    python agents/evaluate.py --env SlotKeep-v0 --policy slot_deadband --policy noop
 
-`--policy` is repeatable: `noop`, `deadband`, `feedback`, a training run folder
+`--env` is the task (default: the one the trained policies were trained on,
+else OrbitKeep-v0); a controller must read that task's observation
+(`noop`, `deadband`, `feedback` on the band tasks, `slot_deadband` and `noop`
+on SlotKeep-v0). `--policy` is repeatable: a controller, a training run folder
 (its model.zip), or a model file: model.zip, best_model.zip, a checkpoint
 (checkpoints/ppo_<n>_steps.zip) or an rl_zoo3 run's model. Each model runs
 with its own normalisation statistics, frozen (agents/runs.py pairs them:
@@ -35,7 +39,17 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from runs import MODEL, Parser, UserError, check_env_kwargs, env_kwargs_arg, positive, run_config, stats_for
+from runs import (
+    ENV_IDS,
+    MODEL,
+    Parser,
+    UserError,
+    check_env_kwargs,
+    env_kwargs_arg,
+    positive,
+    run_config,
+    stats_for,
+)
 
 from orbit_gym.controllers import CONTROLLERS
 from orbit_gym.envs import vector_env_class
@@ -47,6 +61,7 @@ class Policy:
     predictor: Any
     normalizer: Any = None  # a frozen VecNormalize for trained models
     env_kwargs: dict[str, Any] | None = None  # the env it was trained for (None: a controller)
+    env_id: str | None = None  # the task it was trained for (None: a controller)
 
     def act(self, obs: np.ndarray) -> np.ndarray:
         if self.normalizer is not None:
@@ -77,6 +92,7 @@ def load_policy(spec: str, n_envs: int, override: dict[str, Any] | None, notes: 
         notes.append(f"{spec}: rl_zoo3 keeps only the final statistics; {model_file} runs with {stats}")
     config = run_config(model_file)
     trained = {} if config is None else dict(config["env_kwargs"])
+    env_id = "OrbitKeep-v0" if config is None else str(config.get("env_id", "OrbitKeep-v0"))
     if config is None:
         notes.append(f"{spec}: no config.yml beside it; assuming it was trained in the default env")
     env_kwargs = trained if override is None else override
@@ -92,7 +108,7 @@ def load_policy(spec: str, n_envs: int, override: dict[str, Any] | None, notes: 
     except Exception as exc:  # zipfile.BadZipFile, pickle errors, ...: all mean the same to the user
         raise UserError(f"--policy {spec!r}: cannot load model {model_file}: {exc}") from None
     try:
-        normalizer = VecNormalize.load(str(stats), OrbitKeepSB3VecEnv(n_envs, **env_kwargs))
+        normalizer = VecNormalize.load(str(stats), OrbitKeepSB3VecEnv(n_envs, env_id=env_id, **env_kwargs))
     except Exception as exc:
         raise UserError(f"--policy {spec!r}: cannot load {stats}: {exc}") from None
     if normalizer.obs_rms.mean.shape != model.observation_space.shape:
@@ -100,7 +116,22 @@ def load_policy(spec: str, n_envs: int, override: dict[str, Any] | None, notes: 
     normalizer.training = False
     normalizer.norm_reward = False
     name = path.name if path.is_dir() else (model_file.parent.name if model_file.name == MODEL else model_file.stem)
-    return Policy(name, model, normalizer, env_kwargs)
+    return Policy(name, model, normalizer, env_kwargs, env_id)
+
+
+def choose_env(given: str | None, policies: list[Policy]) -> str:
+    """The task of the evaluation: `--env`, else the trained policies' own, else OrbitKeep-v0; UserError when a
+    policy cannot run on it."""
+    trained = sorted({p.env_id for p in policies if p.env_id is not None})
+    if given is None and len(trained) > 1:
+        raise UserError(f"--env: the trained policies come from different tasks ({', '.join(trained)}); pick one")
+    env_id = given or (trained[0] if trained else "OrbitKeep-v0")
+    for p in policies:
+        if p.env_id is None and env_id not in p.predictor.tasks:
+            raise UserError(f"--policy {p.name}: reads the observation of {', '.join(p.predictor.tasks)}, not {env_id}")
+        if p.env_id is not None and p.env_id != env_id:
+            raise UserError(f"--policy {p.name}: trained on {p.env_id}, not {env_id} (another observation)")
+    return env_id
 
 
 def run_episodes(
@@ -218,12 +249,17 @@ def markdown_table(results: dict[str, dict[str, Any]], episodes: int, seed: int)
         "| drag Δv [m/s] | Δv efficiency | propellant used [kg] | ended early |\n"
         "|---|---|---|---|---|---|---|---|---|---|\n"
     )
+    slot = all("time_in_window" in r["summary"] for r in results.values())
+    if slot:  # SlotKeep-v0: the window is the task, the sma band its inner limit
+        head = head.replace("| time in band |", "| time in window | RMS slot error [m] | time in band |", 1)
+        head = head.replace("|---|---|---|", "|---|---|---|---|---|", 1)
     rows = []
     for name, r in results.items():
         s = r["summary"]
         eff = "—" if s["delta_v_efficiency"] is None else f"{s['delta_v_efficiency']:.3f}"
+        window = f"{100 * s['time_in_window']:.2f} % | {s['rms_slot_error_m']:.0f} | " if slot else ""
         rows.append(
-            f"| {name} | {s['return_mean']:.1f} ± {s['return_std']:.1f} | {100 * s['time_in_band']:.2f} % "
+            f"| {name} | {s['return_mean']:.1f} ± {s['return_std']:.1f} | {window}{100 * s['time_in_band']:.2f} % "
             f"| {s['rms_sma_error_m']:.1f} | {s['max_abs_sma_error_m']:.1f} | {s['delta_v_mps']:.3f} "
             f"| {s['drag_delta_v_mps']:.3f} | {eff} | {s['propellant_used_kg']:.4f} | {s['episodes_ended_early']} |"
         )
@@ -259,14 +295,16 @@ def plot(name: str, result: dict[str, Any], path: Path) -> None:
     fig.savefig(path)
 
 
-def record_video(policy: Policy, seed: int, env_kwargs: dict[str, Any], steps: int, path: Path) -> int:
+def record_video(
+    policy: Policy, seed: int, env_kwargs: dict[str, Any], steps: int, path: Path, env_id: str = "OrbitKeep-v0"
+) -> int:
     """An mp4 of one episode of at most `steps` (the scenario of `seed`, as in the evaluation) at 30 frames a
     second; returns its frame count."""
     from moviepy.video.io.ImageSequenceClip import ImageSequenceClip
 
-    from orbit_gym.envs import OrbitKeepEnv
+    from orbit_gym.envs import env_class
 
-    env = OrbitKeepEnv(render_mode="rgb_array", **env_kwargs)
+    env = env_class(env_id)(render_mode="rgb_array", **env_kwargs)
     obs, _ = env.reset(seed=seed)
     frames = [env.render()]
     for _ in range(steps):
@@ -294,11 +332,14 @@ def parse_args(argv: list[str] | None) -> Any:
         "--policy",
         action="append",
         required=True,
-        help="noop | deadband | feedback | RUN_DIR | MODEL.zip | MODEL.zip::STATS.pkl",
+        help="noop | deadband | feedback | slot_deadband | RUN_DIR | MODEL.zip | MODEL.zip::STATS.pkl",
     )
     p.add_argument("--episodes", type=positive, default=20)
     p.add_argument("--seed", type=int, default=1000, help="episode k uses seed + k")
     p.add_argument("--out", type=Path, default=Path("eval"))
+    p.add_argument(
+        "--env", choices=ENV_IDS, default=None, help="task id (default: the trained policies', else OrbitKeep-v0)"
+    )
     p.add_argument("--env-kwargs", type=env_kwargs_arg, default=None, help="JSON: the env of every policy")
     p.add_argument(
         "--video",
@@ -317,8 +358,6 @@ def main(argv: list[str] | None = None) -> int:
     try:
         if args.out.exists() and not args.out.is_dir():
             raise UserError(f"--out: {args.out} is a file, not a folder")
-        if args.env_kwargs is not None:
-            check_env_kwargs(args.env_kwargs)
         for k in args.video:
             if not 0 <= k < args.episodes:
                 raise UserError(f"--video: episode {k} is not in 0..{args.episodes - 1} (--episodes {args.episodes})")
@@ -326,6 +365,9 @@ def main(argv: list[str] | None = None) -> int:
         names = [p.name for p in policies]
         if len(set(names)) != len(names):
             raise UserError(f"--policy: two policies share a name ({names}); rename a run folder")
+        env_id = choose_env(args.env, policies)
+        if args.env_kwargs is not None:
+            check_env_kwargs(args.env_kwargs, env_id=env_id)
     except UserError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
@@ -342,9 +384,10 @@ def main(argv: list[str] | None = None) -> int:
     import torch
 
     torch.set_num_threads(1)
-    results = {p.name: run_episodes(p, args.episodes, args.seed, p.env_kwargs or {}) for p in policies}
+    results = {p.name: run_episodes(p, args.episodes, args.seed, p.env_kwargs or {}, env_id) for p in policies}
     envs = {p.name: p.env_kwargs or {} for p in policies}
     report = {
+        "env_id": env_id,
         "episodes": args.episodes,
         "seed": args.seed,
         "env_kwargs": args.env_kwargs,
@@ -355,7 +398,7 @@ def main(argv: list[str] | None = None) -> int:
         },
         "files": ["metrics.json", "metrics.md", *[f"{n}.png" for n in results]],
     }  # fmt: skip
-    table = markdown_table(results, args.episodes, args.seed)
+    table = f"{env_id}: " + markdown_table(results, args.episodes, args.seed)
     if len({json.dumps(e, sort_keys=True) for e in envs.values()}) > 1:
         table += "\nEnvs differ between policies (env kwargs):\n\n" + "".join(
             f"- {n}: {json.dumps(e, sort_keys=True)}\n" for n, e in envs.items()
@@ -371,7 +414,7 @@ def main(argv: list[str] | None = None) -> int:
         for p in policies:
             for k in sorted(set(args.video)):
                 steps = results[p.name]["max_steps"]
-                record_video(p, args.seed + k, p.env_kwargs or {}, steps, staging / f"{p.name}_episode{k}.mp4")
+                record_video(p, args.seed + k, p.env_kwargs or {}, steps, staging / f"{p.name}_episode{k}.mp4", env_id)
                 report["files"].append(f"{p.name}_episode{k}.mp4")
         (staging / "metrics.json").write_text(json.dumps(report, indent=2))
         args.out.mkdir(exist_ok=True)

@@ -72,14 +72,16 @@ def env_kwargs_arg(text: str) -> dict[str, Any]:
     return value
 
 
-def check_env_kwargs(kwargs: dict[str, Any], flag: str = "--env-kwargs") -> None:
-    """UserError naming the bad kwarg (the env config's own message) unless OrbitKeep-v0 accepts `kwargs`."""
-    from orbit_gym.envs.config import OrbitKeepConfig
+ENV_IDS = ("OrbitKeep-v0", "OrbitKeepRealistic-v0", "SlotKeep-v0")
+"""the tasks the scripts train and evaluate (orbit_gym.ENV_IDS)"""
+
+
+def check_env_kwargs(kwargs: dict[str, Any], flag: str = "--env-kwargs", env_id: str = "OrbitKeep-v0") -> None:
+    """UserError naming the bad kwarg (the env config's own message) unless task `env_id` accepts `kwargs`."""
+    from orbit_gym.envs import ENVS
 
     try:
-        OrbitKeepConfig(**kwargs)
-    except TypeError as exc:  # an unknown keyword
-        raise UserError(f"{flag}: {exc}".replace("OrbitKeepConfig.__init__()", "OrbitKeep-v0")) from None
+        ENVS[env_id].task.config_class.from_kwargs(**kwargs)
     except ValueError as exc:
         raise UserError(f"{flag}: {exc}") from None
 

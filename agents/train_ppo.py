@@ -1,6 +1,6 @@
-"""Train PPO on OrbitKeep-v0 through the native vector env (Stable-Baselines3).
+"""Train PPO on a task (OrbitKeep-v0 by default) through the native vector env (Stable-Baselines3).
 
-    python agents/train_ppo.py --out runs/ppo --seed 0
+    python agents/train_ppo.py --out runs/ppo --seed 0 [--env OrbitKeepRealistic-v0]
 
 Hyperparameters come from agents/hyperparams/ppo.yml (keyed by env id, in
 rl-baselines3-zoo's format) and can be overridden on the command line. The
@@ -35,6 +35,7 @@ from runs import (
     BEST_STATS,
     CHECKPOINTS,
     CONFIG,
+    ENV_IDS,
     MODEL,
     PREFIX,
     STATS,
@@ -48,6 +49,7 @@ from runs import (
 )
 
 ENV_ID = "OrbitKeep-v0"
+"""the default task"""
 HYPERPARAMS = Path(__file__).resolve().parent / "hyperparams" / "ppo.yml"
 PPO_KEYS = (
     "n_steps",
@@ -79,6 +81,7 @@ def load_hyperparams(path: Path, env_id: str = ENV_ID) -> dict[str, Any]:
 def parse_args(argv: list[str] | None = None) -> Any:
     p = Parser(__doc__)
     p.add_argument("--out", type=Path, default=Path("runs/ppo"), help="run folder (created)")
+    p.add_argument("--env", choices=ENV_IDS, default=None, help=f"task id of a new run (default {ENV_ID})")
     p.add_argument("--seed", type=int, default=None, help="seed of a new run (default 0)")
     p.add_argument("--total-timesteps", type=positive, help="override n_timesteps (also when resuming)")
     p.add_argument("--n-envs", type=positive, help="override n_envs (a new run only)")
@@ -108,6 +111,7 @@ def plan(args: Any) -> tuple[dict[str, Any], Path | None, Path | None, list[str]
             ("--n-envs", args.n_envs, hp["n_envs"]),
             ("--env-kwargs", args.env_kwargs, config["env_kwargs"]),
             ("--seed", args.seed, config["seed"]),
+            ("--env", args.env, config["env_id"]),
         ):
             if given is not None and given != stored:
                 raise UserError(f"{flag}: a resumed run keeps its {stored!r} (got {given!r}); start a new run instead")
@@ -128,12 +132,13 @@ def plan(args: Any) -> tuple[dict[str, Any], Path | None, Path | None, list[str]
         existing = holds_a_run(out)
         if existing:
             raise UserError(f"--out: {out} already holds a run ({', '.join(existing)}); pass --resume or another --out")
-        hp = load_hyperparams(args.hyperparams)
+        env_id = ENV_ID if args.env is None else args.env
+        hp = load_hyperparams(args.hyperparams, env_id)
         if args.n_envs is not None:
             hp["n_envs"] = args.n_envs
         env_kwargs = {} if args.env_kwargs is None else args.env_kwargs
-        check_env_kwargs(env_kwargs)
-        config = {"env_id": ENV_ID, "seed": 0 if args.seed is None else args.seed, "env_kwargs": env_kwargs}
+        check_env_kwargs(env_kwargs, env_id=env_id)
+        config = {"env_id": env_id, "seed": 0 if args.seed is None else args.seed, "env_kwargs": env_kwargs}
         config["hyperparams"] = hp
         config["run"] = {}
         source = (None, None)
@@ -199,8 +204,9 @@ def main(argv: list[str] | None = None) -> int:
     out: Path = args.out
     hp, run, env_kwargs, seed = config["hyperparams"], config["run"], config["env_kwargs"], int(config["seed"])
     n_envs = int(hp["n_envs"])
-    train_env = make_sb3_vec_env(n_envs, seed=seed, **env_kwargs)
-    eval_env = make_sb3_vec_env(min(run["eval_episodes"], 8), seed=seed + 10_000, **env_kwargs)
+    env_id = config["env_id"]
+    train_env = make_sb3_vec_env(env_id, n_envs, seed=seed, **env_kwargs)
+    eval_env = make_sb3_vec_env(env_id, min(run["eval_episodes"], 8), seed=seed + 10_000, **env_kwargs)
     if hp.get("normalize", False):
         if source_stats is not None:
             train_env = VecNormalize.load(str(source_stats), train_env)

@@ -1,7 +1,7 @@
 # PPO hyperparameters, keyed by env id in rl-baselines3-zoo's format (plain YAML, no eval).
 # Used by agents/train_ppo.py, and by `python -m rl_zoo3.train --algo ppo --env OrbitKeep-v0
 # --gym-packages orbit_gym --conf-file agents/hyperparams/ppo.yml`.
-OrbitKeep-v0:
+OrbitKeep-v0: &orbit_keep
   n_envs: 16
   n_timesteps: 1200000
   policy: MlpPolicy
@@ -21,3 +21,10 @@ OrbitKeep-v0:
     net_arch:
       pi: [64, 64]
       vf: [64, 64]
+
+# The realistic tasks start from OrbitKeep-v0's settings (YAML merge keys); not tuned for them yet.
+OrbitKeepRealistic-v0:
+  <<: *orbit_keep
+
+SlotKeep-v0:
+  <<: *orbit_keep

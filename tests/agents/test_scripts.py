@@ -280,3 +280,43 @@ def test_unknown_policy_name_fails_cleanly(tmp_path: Path) -> None:
         and "--policy 'pid': not a controller (noop, deadband, feedback, slot_deadband)" in done.stderr
     )
     assert not out.exists()
+
+
+def test_evaluate_runs_the_controllers_of_another_task(tmp_path: Path) -> None:
+    out = tmp_path / "eval"
+    done = _run([*EVALUATE, "--env", "SlotKeep-v0", "--policy", "slot_deadband", "--policy", "noop",
+                 "--episodes", "2", "--out", str(out)])  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    report = json.loads((out / "metrics.json").read_text())
+    assert report["env_id"] == "SlotKeep-v0" and set(report["policies"]) == {"slot_deadband", "noop"}
+    assert "time in window" in (out / "metrics.md").read_text()
+    assert report["policies"]["slot_deadband"]["time_in_window"] > report["policies"]["noop"]["time_in_window"]
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--env", "SlotKeep-v0", "--policy", "feedback"], "--policy feedback: reads the observation of OrbitKeep-v0"),
+        (["--env", "CartPole-v1", "--policy", "noop"], "argument --env: invalid choice: 'CartPole-v1'"),
+    ],
+)
+def test_evaluate_refuses_a_task_a_policy_cannot_read(tmp_path: Path, args: list[str], message: str) -> None:
+    out = tmp_path / "eval"
+    done = _run([*EVALUATE, *args, "--out", str(out)])
+    assert done.returncode == 2 and message in done.stderr, done.stderr
+    assert len(done.stderr.strip().splitlines()) == 1 and not out.exists()
+
+
+@pytest.mark.slow
+def test_train_and_evaluate_on_a_realistic_task(tmp_path: Path) -> None:
+    run = tmp_path / "realistic"
+    done = _run([*TRAIN, "--env", "OrbitKeepRealistic-v0", "--out", str(run), "--total-timesteps", "2048", *SMALL])
+    assert done.returncode == 0, done.stderr
+    assert "env_id: OrbitKeepRealistic-v0" in (run / "config.yml").read_text()
+    out = tmp_path / "eval"
+    done = _run([*EVALUATE, "--policy", str(run), "--policy", "deadband", "--episodes", "2", "--out", str(out)])
+    assert done.returncode == 0, done.stderr
+    report = json.loads((out / "metrics.json").read_text())
+    assert report["env_id"] == "OrbitKeepRealistic-v0"  # the task the run was trained on
+    resumed = _run([*TRAIN, "--out", str(run), "--resume", "--env", "SlotKeep-v0"])
+    assert resumed.returncode == 2 and "--env: a resumed run keeps its 'OrbitKeepRealistic-v0'" in resumed.stderr
