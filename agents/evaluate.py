@@ -63,11 +63,22 @@ class Policy:
     env_kwargs: dict[str, Any] | None = None  # the env it was trained for (None: a controller)
     env_id: str | None = None  # the task it was trained for (None: a controller)
 
+    state: Any = None  # a stateful controller's memory (SB3's `state` of predict)
+    starts: Any = None  # which episodes start at this call (SB3's `episode_start`)
+
     def act(self, obs: np.ndarray) -> np.ndarray:
         if self.normalizer is not None:
             obs = self.normalizer.normalize_obs(obs)
-        action, _ = self.predictor.predict(obs, deterministic=True)
+        action, self.state = self.predictor.predict(
+            obs, state=self.state, episode_start=self.starts, deterministic=True
+        )
+        self.starts = np.zeros(len(obs), dtype=bool)
         return np.asarray(action, dtype=np.float32)
+
+    def begin(self, n: int) -> None:
+        """A new set of `n` episodes: the memory starts afresh."""
+        self.state = None
+        self.starts = np.ones(n, dtype=bool)
 
 
 def load_policy(spec: str, n_envs: int, override: dict[str, Any] | None, notes: list[str]) -> Policy:
@@ -147,6 +158,7 @@ def run_episodes(
     env = vector_env_class(env_id)(episodes, **env_kwargs)
     steps = env.max_episode_steps
     obs, info = env.reset(seed=seed, options=options)
+    policy.begin(episodes)
     slot_task = "slot_error_m" in info
     last = slice(9, 12) if slot_task else slice(7, 10)  # the last applied thrust's entries
     slot_errors = np.full((steps, episodes), np.nan)
@@ -306,6 +318,7 @@ def record_video(
 
     env = env_class(env_id)(render_mode="rgb_array", **env_kwargs)
     obs, _ = env.reset(seed=seed)
+    policy.begin(1)
     frames = [env.render()]
     for _ in range(steps):
         obs, _, terminated, _, _ = env.step(policy.act(obs[None])[0])
@@ -332,7 +345,7 @@ def parse_args(argv: list[str] | None) -> Any:
         "--policy",
         action="append",
         required=True,
-        help="noop | deadband | feedback | slot_deadband | RUN_DIR | MODEL.zip | MODEL.zip::STATS.pkl",
+        help="noop | deadband | feedback | kalman_feedback | slot_deadband | RUN_DIR | MODEL.zip | MODEL.zip::STATS.pkl",
     )
     p.add_argument("--episodes", type=positive, default=20)
     p.add_argument("--seed", type=int, default=1000, help="episode k uses seed + k")

@@ -127,14 +127,14 @@ class SlotDeadband(Controller):
     Sec. 11.5) with the sma goal set by the phase. (The per-step slot drift would measure the sma through the
     along-track position, but it carries the once-an-orbit libration of any eccentricity the pulses
     excite: a law that reacts to it each step ratchets the orbit up.) Defaults: a 9-point search on
-    training seeds, `benchmarks/tune_slot_deadband.py`.
+    training seeds, `benchmarks/tune_controllers.py`.
     """
 
     slot_gain: float = 0.5
-    """sma goal per slot error [bands of sma per window of slot error] (benchmarks/tune_slot_deadband.py)"""
-    low: float = -0.05
+    """sma goal per slot error [bands of sma per window of slot error] (benchmarks/tune_controllers.py)"""
+    low: float = -0.15
     """start burning when the observed sma error falls this far below the goal [band]"""
-    high: float = 0.05
+    high: float = 0.15
     """stop burning when it rises this far above the goal [band]"""
     thrust: float = 0.5
     """along-track command while burning [fraction of the maximum thrust]"""
@@ -154,12 +154,93 @@ class SlotDeadband(Controller):
         return actions
 
 
+@dataclass
+class KalmanFeedback(Controller):
+    """`Feedback` on a Kalman filter's estimate, with pulses for a minimum throttle: for noisy navigation.
+
+    The filter (Kalman 1960; the constant-rate model of Bar-Shalom, Li & Kirubarajan, *Estimation with
+    Applications to Tracking and Navigation*, Sec. 6.3) tracks x = (sma error e [band], drag's change of it
+    per step r [band/step]): e' = e + r + b u (u the along-track thrust the observation says was applied last
+    step, b = `band_per_step`, the sma gain of a full-thrust step in bands), r' = r + w, w ~ N(0,
+    `rate_noise`^2); it measures e with the navigation noise `sigma` [band] (the realistic task's 174 m over
+    its 500 m band: 0.35). The command cancels the estimated drag and pulls the estimate home,
+    u = -(r + `gain` e) / b, in [0, 1]. A thruster with a minimum throttle cannot run a small u, so the
+    requested thrust is accumulated (error diffusion) and fired at >= `min_throttle` once enough has built up.
+    Its memory (estimate, covariance, accumulator) goes through SB3's `state` argument of `predict`.
+    """
+
+    band_per_step: float = 0.207
+    """sma gain of a full-thrust step [band]: 2 (F/m) dt / n / band = 0.207 for OrbitKeepRealistic-v0"""
+    sigma: float = 0.35
+    """navigation noise of the observed sma error [band]"""
+    rate_noise: float = 0.002
+    """random walk of drag's per-step change [band/step per step] (benchmarks/tune_controllers.py)"""
+    gain: float = 0.1
+    """pull toward the target [1/step] (benchmarks/tune_controllers.py)"""
+    min_throttle: float = 0.3
+    """the thruster's minimum throttle [-] (0: continuous)"""
+
+    state_size = 6
+    """estimate e, r, covariance P00, P01, P11, pulse accumulator"""
+
+    def initial_state(self, obs: NDArray[np.float32]) -> NDArray[np.float64]:
+        s = np.zeros((obs.shape[0], self.state_size))
+        s[:, 0] = obs[:, O_SMA]
+        s[:, 2] = self.sigma**2 + 1e-6
+        s[:, 4] = (0.05) ** 2  # drag's rate unknown at the start: up to ~0.1 band a step
+        return s
+
+    def predict(
+        self,
+        observation: Any,
+        state: Any = None,
+        episode_start: Any = None,
+        deterministic: bool = True,
+    ) -> tuple[NDArray[np.float32], Any]:
+        obs = np.atleast_2d(np.asarray(observation, dtype=np.float32))
+        if obs.shape[-1] < self.obs_size:
+            raise ValueError(f"observation: expected shape (k,) or (n, k) with k >= {self.obs_size}, got {obs.shape}")
+        n = obs.shape[0]
+        fresh = self.initial_state(obs)
+        if state is None or np.shape(state) != (n, self.state_size):
+            s = fresh
+        else:
+            s = np.array(state, dtype=np.float64)
+            if episode_start is not None:
+                start = np.asarray(episode_start, dtype=bool).reshape(-1)
+                s[start] = fresh[start]
+            # predict with the thrust applied in the last step, then update with the observed error
+            e, r, p00, p01, p11 = s[:, 0], s[:, 1], s[:, 2], s[:, 3], s[:, 4]
+            e = e + r + self.band_per_step * obs[:, _T]
+            q = self.rate_noise**2
+            p00, p01, p11 = p00 + 2.0 * p01 + p11, p01 + p11, p11 + q
+            k0 = p00 / (p00 + self.sigma**2 + 1e-12)
+            k1 = p01 / (p00 + self.sigma**2 + 1e-12)
+            innovation = obs[:, O_SMA] - e
+            s[:, 0] = e + k0 * innovation
+            s[:, 1] = r + k1 * innovation
+            s[:, 2], s[:, 3], s[:, 4] = (1.0 - k0) * p00, (1.0 - k0) * p01, p11 - k1 * p01
+        want = np.clip(-(s[:, 1] + self.gain * s[:, 0]) / self.band_per_step, 0.0, 1.0)
+        if self.min_throttle > 0.0:
+            s[:, 5] += want
+            fire = s[:, 5] >= self.min_throttle
+            along = np.where(fire, np.maximum(want, self.min_throttle), 0.0)
+            s[:, 5] = np.where(fire, s[:, 5] - along, s[:, 5])
+        else:
+            along = want
+        actions = np.zeros((n, 3), dtype=np.float32)
+        actions[:, 1] = along
+        single = np.asarray(observation).ndim == 1
+        return (actions[0] if single else actions), s
+
+
 CONTROLLERS: dict[str, type[Controller]] = {
     "noop": NoOp,
     "deadband": Deadband,
     "feedback": Feedback,
+    "kalman_feedback": KalmanFeedback,
     "slot_deadband": SlotDeadband,
 }
 """Command-line names of the classical controllers."""
 
-__all__ = ["CONTROLLERS", "Controller", "Deadband", "Feedback", "NoOp", "SlotDeadband"]
+__all__ = ["CONTROLLERS", "Controller", "Deadband", "Feedback", "KalmanFeedback", "NoOp", "SlotDeadband"]

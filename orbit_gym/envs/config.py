@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 from dataclasses import dataclass, field
 from datetime import date, datetime, timedelta, timezone
@@ -123,6 +124,8 @@ class OrbitKeepConfig:
     start_date_range: tuple[str, str] | None = None
     """first and last start date (ISO, UTC midnight) an episode may draw, uniformly by day, from the
     space-weather history; None: no calendar (the Sun, the Moon, radiation pressure and NRLMSIS need one)"""
+    start_f107a_min_sfu: float = 0.0
+    """draw only start days whose 81-day mean F10.7 is at least this [sfu] (0: every day of the range)"""
     zonal_degree: int = 2
     """highest zonal harmonic of the gravity field, 2..6 (J3..J6: EGM96) when j2"""
     third_bodies: bool = False
@@ -211,6 +214,14 @@ class OrbitKeepConfig:
             )
         if self.atmosphere == "nrlmsis" and not self.geodetic_height:
             raise ValueError("geodetic_height: the NRLMSIS atmosphere takes geodetic heights over WGS-84 (got False)")
+        if self.start_f107a_min_sfu > 0.0:
+            if self.start_date_range is None:
+                raise ValueError("start_f107a_min_sfu: selects start days by solar activity; it needs start_date_range")
+            if start_days(self.start_date_range, self.start_f107a_min_sfu).size == 0:
+                raise ValueError(
+                    f"start_f107a_min_sfu: no day in start_date_range {self.start_date_range} has an 81-day mean "
+                    f"F10.7 of at least {self.start_f107a_min_sfu:g} sfu"
+                )
         if not self.battery_reserve_fraction < 1.0:
             raise ValueError(f"battery_reserve_fraction: must be in [0, 1) (got {self.battery_reserve_fraction!r})")
 
@@ -385,6 +396,7 @@ RANGES: dict[str, Range] = {
     "initial_offset_fraction": Range(0.0, 1.0),
     "eccentricity_max": Range(0.0, ECCENTRICITY_LIMIT),
     "srp_area_m2": Range(0.0, 1e4, "m^2"),
+    "start_f107a_min_sfu": Range(0.0, 300.0, "sfu"),
     "nav_position_sigma_m": Range(0.0, 1e3, "m"),
     "nav_velocity_sigma_mps": Range(0.0, 10.0, "m/s"),
     "thrust_scale_sigma": Range(0.0, 0.2),
@@ -416,6 +428,22 @@ def _pair(name: str, value: Any, bounds: Range) -> tuple[float, float]:
     if not lo <= hi:
         raise ValueError(f"{name}: must satisfy low <= high, both in {bounds.text()} (got {value!r})")
     return lo, hi
+
+
+@functools.cache
+def start_days(date_range: tuple[str, str], f107a_min: float) -> NDArray[np.float64]:
+    """The start days [s since J2000, UTC midnight] of `date_range` whose 81-day mean F10.7 >= `f107a_min`."""
+    from orbit_gym.physics.space_weather import history
+    from orbit_gym.physics.time import seconds_since_j2000
+
+    h = history()
+    first, last = (seconds_since_j2000(d) for d in date_range)
+    k0, k1 = round((first - h.first_day_s) / 86400.0), round((last - h.first_day_s) / 86400.0)
+    k = np.arange(k0, k1 + 1)
+    chosen = k[h.f107a[k] >= f107a_min]
+    out = h.first_day_s + 86400.0 * chosen.astype(np.float64)
+    out.flags.writeable = False
+    return out
 
 
 def start_date_bounds(episode_days: float) -> tuple[date, date]:
@@ -474,7 +502,11 @@ class RealisticConfig(OrbitKeepConfig):
     - 300 km, where a 10 mN thruster is ~5x the drag of the NRLMSIS density at
       moderate activity but only ~1-2x at storm and solar-maximum density;
     - `atmosphere="nrlmsis"` following the real F10.7 and Ap of the episode's
-      dates (2000-2024: solar cycles 23-25, with their storms), density scale
+      dates (2000-2024: solar cycles 23-25, with their storms), drawn among
+      the days of an active Sun (81-day mean F10.7 >= 150 sfu, 22 % of those
+      years: the conditions where the margin is small; with every day, a
+      filtered feedback law came within 0.9 % of the optimum, at low activity
+      within 0.5 %), density scale
       (0.8, 1.25): NRLMSIS's own error against measured densities, ~15-20 %
       (Emmert 2015, Adv. Space Res. 56:773);
     - J2..J6 (EGM96), Sun and Moon, radiation pressure on 1 m^2;
@@ -502,6 +534,7 @@ class RealisticConfig(OrbitKeepConfig):
     atmosphere: str = "nrlmsis"
     density_scale_range: tuple[float, float] = (0.8, 1.25)
     start_date_range: tuple[str, str] | None = ("2000-01-01", "2024-12-31")
+    start_f107a_min_sfu: float = 150.0
     zonal_degree: int = 6
     third_bodies: bool = True
     srp_area_m2: float = 1.0

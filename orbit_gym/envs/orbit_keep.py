@@ -153,7 +153,8 @@ class OrbitKeepEnv(TaskEnv):
     | reward_in_band, reward_tracking, reward_propellant, terminal_penalty | 1, 0.5, 2, 100 | - | reward weights |
     | density_scale_range | (0.3, 3.0) | - | solar-activity randomisation |
     | initial_offset_fraction, eccentricity_max, randomize_phase | 0.5, 5e-4, True | -, -, - | start randomisation |
-    | start_date_range, zonal_degree, third_bodies, srp_area_m2 | None, 2, False, 0 | -, -, -, m^2 | space env. (off) |
+    | start_date_range, start_f107a_min_sfu | None, 0 | -, sfu | start days: a range, an activity floor (off) |
+    | zonal_degree, third_bodies, srp_area_m2 | 2, False, 0 | -, -, m^2 | space environment (off) |
     | nav_position_sigma_m, nav_velocity_sigma_mps | 0, 0 | m, m/s | navigation error (off) |
     | thrust_scale_sigma, pointing_sigma_deg, min_throttle | 0, 0, 0 | -, deg, - | thruster errors and limits (off) |
     | outage_rate_per_day, outage_hours | 0, (2, 8) | 1/day, h | thruster outages (off) |

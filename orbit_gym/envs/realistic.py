@@ -17,8 +17,10 @@ class OrbitKeepRealisticEnv(TaskEnv):
     small electric-propulsion spacecraft flies it at 300 km:
 
     - **Space weather through the episode.** Each episode starts at UTC
-      midnight of a day drawn uniformly from `start_date_range`
-      (2000-2024) and the density is NRLMSIS 2.1 (`physics.NRLMSISTable`)
+      midnight of a day drawn uniformly among the days of `start_date_range`
+      (2000-2024) whose 81-day mean F10.7 is at least `start_f107a_min_sfu`
+      (150 sfu: an active Sun, where the margin is small; 0 takes every
+      day), and the density is NRLMSIS 2.1 (`physics.NRLMSISTable`)
       driven by the real F10.7, its 81-day mean and daily Ap of those days
       (CelesTrak's history), with its day/night, latitude and season
       structure: storms happen when they happened (2003-10-29, 2024-05-10).
@@ -114,7 +116,7 @@ class OrbitKeepRealisticEnv(TaskEnv):
     ## Arguments
 
     Every field of `RealisticConfig` (OrbitKeep-v0's, with the defaults
-    above, and the realism fields): `start_date_range`, `zonal_degree`,
+    above, and the realism fields): `start_date_range`, `start_f107a_min_sfu`, `zonal_degree`,
     `third_bodies`, `srp_area_m2`, `nav_position_sigma_m`,
     `nav_velocity_sigma_mps`, `thrust_scale_sigma`, `pointing_sigma_deg`,
     `min_throttle`, `outage_rate_per_day`, `outage_hours`, `solar_power_w`,

@@ -17,7 +17,15 @@ from numpy.typing import NDArray
 from orbit_gym.physics import R_EARTH
 from orbit_gym.physics.time import seconds_since_j2000
 
-from .config import ECCENTRICITY_LIMIT, SCALE_RANGE, OrbitKeepConfig, SlotKeepConfig, check_start_date, real_number
+from .config import (
+    ECCENTRICITY_LIMIT,
+    SCALE_RANGE,
+    OrbitKeepConfig,
+    SlotKeepConfig,
+    check_start_date,
+    real_number,
+    start_days,
+)
 from .layout import (
     D_ARG_LAT,
     D_ARGP,
@@ -126,9 +134,8 @@ def draw_scenario(rng: np.random.Generator, config: OrbitKeepConfig, pinned: Pin
     if config.stochastic_spacecraft:  # the ideal task's stream stays its six numbers a reset
         v = rng.random(3)
         if config.start_date_range is not None:
-            first, last = (seconds_since_j2000(d) for d in config.start_date_range)
-            days = round((last - first) / 86400.0)
-            draws[D_EPOCH] = first + 86400.0 * min(int(v[0] * (days + 1)), days)
+            days = start_days(config.start_date_range, config.start_f107a_min_sfu)
+            draws[D_EPOCH] = days[min(int(v[0] * days.size), days.size - 1)]
         lo, hi = config.initial_charge_range
         draws[D_CHARGE] = lo + (hi - lo) * v[1]
         if isinstance(config, SlotKeepConfig):

@@ -7,7 +7,7 @@ import gymnasium as gym
 import numpy as np
 import pytest
 
-from orbit_gym.controllers import CONTROLLERS, Deadband, Feedback, NoOp
+from orbit_gym.controllers import CONTROLLERS, Deadband, Feedback, KalmanFeedback, NoOp
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "agents"))
 from evaluate import Policy, run_episodes
@@ -91,3 +91,38 @@ def test_plotted_means_hold_ended_episodes_at_their_last_value() -> None:
     assert np.all(np.diff(mean) >= 0.0)
     ended = np.isnan(series["drag_dv"][-1])
     assert np.isnan(series["thrust"][-1][ended]).all()  # an ended episode's thrust line stops instead of running at 0
+
+
+@pytest.fixture(scope="module")
+def realistic() -> dict[str, dict]:  # type: ignore[type-arg]
+    laws = {"deadband": Deadband(), "kalman_feedback": KalmanFeedback(), "feedback": Feedback()}
+    return {
+        name: run_episodes(Policy(name, law), SEEDS, 0, {}, env_id="OrbitKeepRealistic-v0")["summary"]
+        for name, law in laws.items()
+    }
+
+
+def test_kalman_feedback_holds_the_realistic_band_where_feedback_breaks(realistic: dict[str, dict]) -> None:  # type: ignore[type-arg]
+    # 20 training seeds of OrbitKeepRealistic-v0 (an active Sun, navigation noise, 30 % minimum throttle)
+    k, f = realistic["kalman_feedback"], realistic["feedback"]
+    assert k["time_in_band"] >= 0.97 and k["delta_v_efficiency"] >= 0.97 and k["episodes_ended_early"] <= 1
+    assert f["time_in_band"] < 0.2  # the raw law: commands under the minimum throttle, a rate lost in noise
+    assert k["return_mean"] > realistic["deadband"]["return_mean"]
+
+
+def test_the_kalman_filter_sees_through_the_navigation_noise() -> None:
+    env = gym.make("OrbitKeepRealistic-v0")
+    law = KalmanFeedback()
+    band = env.unwrapped.config.band_m
+    obs, info = env.reset(seed=3)
+    state, start = None, np.array([True])
+    raw, filtered = [], []
+    for _ in range(300):
+        action, state = law.predict(obs, state=state, episode_start=start)  # the estimate given this obs
+        start = np.array([False])
+        raw.append(obs[0] * band - info["sma_error_m"])
+        filtered.append(state[0, 0] * band - info["sma_error_m"])
+        obs, _, terminated, truncated, info = env.step(action)
+        assert not terminated and not truncated
+    rms_raw, rms_filtered = np.sqrt(np.mean(np.square(raw))), np.sqrt(np.mean(np.square(filtered[20:])))
+    assert 150.0 < rms_raw < 200.0 and rms_filtered < 0.5 * rms_raw

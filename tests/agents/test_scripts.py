@@ -277,7 +277,7 @@ def test_unknown_policy_name_fails_cleanly(tmp_path: Path) -> None:
     done = _run([*EVALUATE, "--policy", "pid", "--out", str(out)])
     assert (
         done.returncode == 2
-        and "--policy 'pid': not a controller (noop, deadband, feedback, slot_deadband)" in done.stderr
+        and "--policy 'pid': not a controller (noop, deadband, feedback, kalman_feedback, slot_deadband)" in done.stderr
     )
     assert not out.exists()
 
