@@ -345,7 +345,7 @@ def parse_args(argv: list[str] | None) -> Any:
         "--policy",
         action="append",
         required=True,
-        help="noop | deadband | feedback | kalman_feedback | slot_deadband | RUN_DIR | MODEL.zip | MODEL.zip::STATS.pkl",
+        help="a controller (noop, deadband, feedback, kalman_feedback, slot_deadband), RUN_DIR, MODEL.zip[::STATS.pkl]",
     )
     p.add_argument("--episodes", type=positive, default=20)
     p.add_argument("--seed", type=int, default=1000, help="episode k uses seed + k")
