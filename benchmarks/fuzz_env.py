@@ -72,7 +72,7 @@ def main() -> int:
         rounds += 1
     elapsed = time.perf_counter() - t0
     total = sum(v for k, v in counts.items() if k.startswith("configurations run")) + counts["configurations refused"]
-    print(f"# Fuzzed OrbitKeep-v0: {counts['steps']:,} steps, {total:,} configurations, {elapsed:.0f} s\n")
+    print(f"# Fuzzed every task: {counts['steps']:,} steps, {total:,} configurations, {elapsed:.0f} s\n")
     print("| count | value |\n|---|---|")
     for key in sorted(counts):
         print(f"| {key} | {counts[key]:,} |")

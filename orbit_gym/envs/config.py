@@ -98,7 +98,7 @@ class OrbitKeepConfig:
     integrator: str = "dop853"
     """'dop853' or 'rk4'"""
     episode_days: float = 10.0
-    """episode length behind the time-left observation [days] (10 days = the registered 1440 steps)"""
+    """episode length [days]: the env truncates after it (10 days = 1440 steps of 10 minutes)"""
 
     # reward weights
     reward_in_band: float = 1.0
