@@ -51,10 +51,20 @@ class Renderer:
     """Draws episode histories (rows of time [s], sma error [m], delta-v [m/s], drag delta-v [m/s], r [m] ...)."""
 
     def __init__(
-        self, band_m: float, box_multiple: float, episode_days: float = 10.0, *, human: bool = False, dpi: int = 80
+        self,
+        band_m: float,
+        box_multiple: float,
+        episode_days: float = 10.0,
+        *,
+        human: bool = False,
+        dpi: int = 80,
+        error_title: str = "tracked sma error [m]",
+        band_label: str = "band",
     ) -> None:
         import matplotlib
 
+        self._error_title = error_title
+        self._band_label = band_label
         self._band = band_m
         self._box = box_multiple * band_m
         self._days = float(episode_days)
@@ -113,12 +123,12 @@ class Renderer:
         orbit.set_xticks([])
         orbit.set_yticks([])
         orbit.set_title("orbit (ECI, from the north)", fontsize=10)
-        error.axhspan(-self._band, self._band, color="tab:green", alpha=0.15, label="band")
+        error.axhspan(-self._band, self._band, color="tab:green", alpha=0.15, label=self._band_label)
         error.axhline(-self._box, color="tab:red", lw=0.8, ls="--", label="termination")
         error.axhline(self._box, color="tab:red", lw=0.8, ls="--")
         error.set_ylim(-1.15 * self._box, 1.15 * self._box)
         error.set_xlabel("time [days]")
-        error.set_title("tracked sma error [m]", fontsize=10)
+        error.set_title(self._error_title, fontsize=10)
         dv.set_xlabel("time [days]")
         dv.set_title("cumulative delta-v [m/s]", fontsize=10)
 

@@ -11,16 +11,51 @@ from numpy.typing import NDArray
 
 from .actions import as_actions
 from .kernel import reset_one, step_one
-from .layout import I_DRAG_DV, I_DV, I_REWARD, I_SMA, I_TERMINATED, I_TIME, N_INFO, N_SIM, OK, S_LAST
+from .layout import (
+    I_DRAG_DV,
+    I_DV,
+    I_REWARD,
+    I_SLOT,
+    I_SMA,
+    I_TERMINATED,
+    I_TIME,
+    N_INFO,
+    N_SIM,
+    OK,
+    S_LAST,
+    TASK_SLOT,
+)
 from .scenario import check_options, draw_scenario
 from .spec import BOOL_KEYS, ORBIT_KEEP, TaskSpec
 
 
-def history_record(sim: NDArray[np.float64], info: NDArray[np.float64]) -> NDArray[np.float64]:
-    """One row of what the renderer draws: time, sma error, delta-v, drag delta-v, position, applied thrust."""
+def history_record(sim: NDArray[np.float64], info: NDArray[np.float64], error: int = I_SMA) -> NDArray[np.float64]:
+    """One row of what the renderer draws: time, the task's error (info[error]: the sma error, or the slot
+    error), delta-v, drag delta-v, position, applied thrust."""
     return np.concatenate(
-        ([info[I_TIME], info[I_SMA], info[I_DV], info[I_DRAG_DV]], sim[0:3], sim[S_LAST : S_LAST + 3])
+        ([info[I_TIME], info[error], info[I_DV], info[I_DRAG_DV]], sim[0:3], sim[S_LAST : S_LAST + 3])
     )
+
+
+def make_renderer(task: TaskSpec, config: Any, human: bool = False) -> Any:
+    """The renderer of a task: the sma error against its band, or SlotKeep-v0's slot error against its window."""
+    from orbit_gym.render import Renderer  # matplotlib is imported only here
+
+    if task.task == TASK_SLOT:
+        return Renderer(
+            config.window_m,
+            config.window_box_multiple,
+            config.episode_days,
+            human=human,
+            error_title="slot error, positive ahead [m]",
+            band_label="window",
+        )
+    return Renderer(config.band_m, config.box_multiple, config.episode_days, human=human)
+
+
+def error_entry(task: TaskSpec) -> int:
+    """The info entry the renderer draws as the task's error."""
+    return I_SLOT if task.task == TASK_SLOT else I_SMA
 
 
 class TaskEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
@@ -103,7 +138,7 @@ class TaskEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         return info
 
     def _record(self) -> NDArray[np.float64]:
-        return history_record(self._sim, self._info)
+        return history_record(self._sim, self._info, error_entry(self.task))
 
     def render(self) -> NDArray[np.uint8] | None:
         if self.render_mode is None:
@@ -111,11 +146,8 @@ class TaskEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
             return None
         if not self._history:
             raise gym.error.ResetNeeded("Call reset() before render().")
-        from orbit_gym.render import Renderer  # matplotlib is imported only here
-
         if self._renderer is None:
-            cfg = self.config
-            self._renderer = Renderer(cfg.band_m, cfg.box_multiple, cfg.episode_days, human=self.render_mode == "human")
+            self._renderer = make_renderer(self.task, self.config, human=self.render_mode == "human")
         frame = self._renderer.draw(np.asarray(self._history))
         return frame if self.render_mode == "rgb_array" else None
 

@@ -15,7 +15,7 @@ from numpy.typing import NDArray
 from orbit_gym._threading import PARALLEL_LOCK, run_parallel
 
 from .actions import as_actions
-from .env import history_record
+from .env import error_entry, history_record, make_renderer
 from .kernel import evaluations_per_step, reset_rows, step_batch
 from .layout import I_REWARD, I_TERMINATED, N_DRAWS, N_INFO, N_SIM
 from .scenario import Pinned, check_options, draw_scenario
@@ -220,16 +220,14 @@ class TaskVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDArray[
 
     def _record(self, rows: NDArray[np.int64]) -> None:
         for i in rows:
-            self._histories[i].append(history_record(self._sim[i], self._info[i]))
+            self._histories[i].append(history_record(self._sim[i], self._info[i], error_entry(self.task)))
 
     def render(self) -> tuple[NDArray[np.uint8], ...] | None:
         """One rgb frame per sub-env (render_mode="rgb_array"), else None."""
         if self.render_mode is None:
             return None
-        from orbit_gym.render import Renderer
-
         while len(self._renderers) < self.num_envs:
-            self._renderers.append(Renderer(self.config.band_m, self.config.box_multiple, self.config.episode_days))
+            self._renderers.append(make_renderer(self.task, self.config))
         return tuple(r.draw(np.asarray(h)) for r, h in zip(self._renderers, self._histories, strict=True))
 
     def close_extras(self, **kwargs: Any) -> None:

@@ -239,3 +239,21 @@ def test_ideal_task_draws_keep_their_old_stream() -> None:
     rng = np.random.default_rng(5)
     rng.random(6)
     assert state == rng.bit_generator.state
+
+
+def test_slot_keep_renders_the_slot_error_against_its_window() -> None:
+    pytest.importorskip("matplotlib")
+    env = gym.make("SlotKeep-v0", render_mode="rgb_array")
+    env.reset(seed=0, options={"slot_offset_m": 4000.0})
+    for _ in range(20):
+        env.step(np.zeros(3, dtype=np.float32))
+    frame = env.render()
+    renderer = env.unwrapped._renderer
+    assert frame.shape == (256, 1000, 3) and renderer._band == 10_000.0 and renderer._box == 30_000.0
+    assert renderer._error_title.startswith("slot error")
+    history = np.asarray(env.unwrapped._history)
+    assert history[-1, 1] == pytest.approx(env.unwrapped._info[18])  # the slot error is what it draws
+    venv = gym.make_vec("SlotKeep-v0", num_envs=2, vectorization_mode="vector_entry_point", render_mode="rgb_array")
+    venv.reset(seed=0)
+    venv.step(np.zeros((2, 3), dtype=np.float32))
+    assert all(f.shape == (256, 1000, 3) for f in venv.render())
