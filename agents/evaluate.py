@@ -40,7 +40,6 @@ from typing import Any
 
 import numpy as np
 from runs import (
-    ENV_IDS,
     MODEL,
     Parser,
     UserError,
@@ -51,6 +50,7 @@ from runs import (
     stats_for,
 )
 
+from orbit_gym import ENV_IDS
 from orbit_gym.controllers import CONTROLLERS
 from orbit_gym.envs import vector_env_class
 

@@ -72,10 +72,6 @@ def env_kwargs_arg(text: str) -> dict[str, Any]:
     return value
 
 
-ENV_IDS = ("OrbitKeep-v0", "OrbitKeepRealistic-v0", "SlotKeep-v0")
-"""the tasks the scripts train and evaluate (orbit_gym.ENV_IDS)"""
-
-
 def check_env_kwargs(kwargs: dict[str, Any], flag: str = "--env-kwargs", env_id: str = "OrbitKeep-v0") -> None:
     """UserError naming the bad kwarg (the env config's own message) unless task `env_id` accepts `kwargs`."""
     from orbit_gym.envs import ENVS

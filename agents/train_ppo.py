@@ -35,7 +35,6 @@ from runs import (
     BEST_STATS,
     CHECKPOINTS,
     CONFIG,
-    ENV_IDS,
     MODEL,
     PREFIX,
     STATS,
@@ -47,6 +46,8 @@ from runs import (
     newest_checkpoint,
     positive,
 )
+
+from orbit_gym import ENV_IDS
 
 ENV_ID = "OrbitKeep-v0"
 """the default task"""

@@ -26,6 +26,7 @@ import numpy as np
 import orbit_gym  # noqa: F401
 from orbit_gym.envs import OrbitKeepRealisticVectorEnv
 from orbit_gym.envs.pack import force_model
+from orbit_gym.physics.forces import P_BC
 from orbit_gym.physics.integrators import DOP853, integrate_batch
 
 
@@ -74,7 +75,7 @@ def vector_vs_bare(n: int, calls: int, repeats: int) -> tuple[float, float]:
     clock = [0.0]
     h = env.config.decision_interval_s / env.config.substeps
     params = fm.params.copy()
-    params[3] = env.config.drag_coefficient * env.config.drag_area_m2 / dry
+    params[P_BC] = env.config.drag_coefficient * env.config.drag_area_m2 / dry
 
     def bare() -> None:
         integrate_batch(

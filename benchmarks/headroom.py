@@ -20,9 +20,8 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "agents"))
 from evaluate import Policy, run_episodes
 
+from orbit_gym import ENV_IDS
 from orbit_gym.controllers import CONTROLLERS
-
-TASKS = ("OrbitKeep-v0", "OrbitKeepRealistic-v0", "SlotKeep-v0")
 
 
 def main() -> None:
@@ -36,7 +35,7 @@ def main() -> None:
         "| Δv / drag Δv | ended early |"
     )
     print("|---|---|---|---|---|---|---|---|---|")
-    for task in TASKS:
+    for task in ENV_IDS:
         runs = {
             name: run_episodes(Policy(name, cls()), args.episodes, args.seed, {}, env_id=task)
             for name, cls in CONTROLLERS.items()

@@ -18,16 +18,16 @@ from types import ModuleType
 from typing import Any
 
 ENV_ID = "OrbitKeep-v0"
-ENV_IDS = ("OrbitKeep-v0", "OrbitKeepRealistic-v0", "SlotKeep-v0")
-MAX_EPISODE_STEPS = 1440
-"""10 days of 10-minute decisions (the defaults): each env truncates itself at its episode_days, so the
-registry holds no TimeLimit (one source of the horizon, however the env is built)."""
 
+# Each env truncates itself at its episode_days, so the registry holds no TimeLimit (one source of the
+# horizon, however the env is built).
 _ENTRY_POINTS = {
     "OrbitKeep-v0": ("orbit_keep:OrbitKeepEnv", "orbit_keep_vector:OrbitKeepVectorEnv"),
     "OrbitKeepRealistic-v0": ("realistic:OrbitKeepRealisticEnv", "realistic:OrbitKeepRealisticVectorEnv"),
     "SlotKeep-v0": ("slot_keep:SlotKeepEnv", "slot_keep:SlotKeepVectorEnv"),
 }
+ENV_IDS = tuple(_ENTRY_POINTS)
+"""every registered task id"""
 
 
 def register_envs() -> None:

@@ -48,12 +48,17 @@ class Controller:
         episode_start: Any = None,
         deterministic: bool = True,
     ) -> tuple[NDArray[np.float32], Any]:
+        obs = self._observations(observation)
+        actions = self.command(np.atleast_2d(obs)).astype(np.float32)
+        return (actions[0] if obs.ndim == 1 else actions), state
+
+    def _observations(self, observation: Any) -> NDArray[np.float32]:
+        """`observation` as float32 (k,) or (n, k); ValueError unless k >= obs_size."""
         obs = np.asarray(observation, dtype=np.float32)
         if obs.ndim not in (1, 2) or obs.shape[-1] < self.obs_size:
             k = self.obs_size
             raise ValueError(f"observation: expected shape (k,) or (n, k) with k >= {k}, got {obs.shape}")
-        actions = self.command(np.atleast_2d(obs)).astype(np.float32)
-        return (actions[0] if obs.ndim == 1 else actions), state
+        return obs
 
 
 class NoOp(Controller):
@@ -197,9 +202,9 @@ class KalmanFeedback(Controller):
         episode_start: Any = None,
         deterministic: bool = True,
     ) -> tuple[NDArray[np.float32], Any]:
-        obs = np.atleast_2d(np.asarray(observation, dtype=np.float32))
-        if obs.shape[-1] < self.obs_size:
-            raise ValueError(f"observation: expected shape (k,) or (n, k) with k >= {self.obs_size}, got {obs.shape}")
+        checked = self._observations(observation)
+        single = checked.ndim == 1
+        obs = np.atleast_2d(checked)
         n = obs.shape[0]
         fresh = self.initial_state(obs)
         if state is None or np.shape(state) != (n, self.state_size):
@@ -230,7 +235,6 @@ class KalmanFeedback(Controller):
             along = want
         actions = np.zeros((n, 3), dtype=np.float32)
         actions[:, 1] = along
-        single = np.asarray(observation).ndim == 1
         return (actions[0] if single else actions), s
 
 

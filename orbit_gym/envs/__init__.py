@@ -9,7 +9,7 @@ from .orbit_keep_vector import OrbitKeepVectorEnv, TaskVectorEnv
 from .realistic import OrbitKeepRealisticEnv, OrbitKeepRealisticVectorEnv
 from .scenario import RESET_OPTIONS
 from .slot_keep import SlotKeepEnv, SlotKeepVectorEnv
-from .spec import TASKS, TaskSpec
+from .spec import TaskSpec
 
 VECTOR_ENVS: dict[str, type[TaskVectorEnv]] = {
     "OrbitKeep-v0": OrbitKeepVectorEnv,
@@ -40,7 +40,6 @@ def env_class(env_id: str) -> type[TaskEnv]:
 __all__ = [
     "ENVS",
     "RESET_OPTIONS",
-    "TASKS",
     "VECTOR_ENVS",
     "OrbitKeepConfig",
     "OrbitKeepEnv",

@@ -134,9 +134,8 @@ def _finish(  # type: ignore[no-untyped-def]
         sim[S_A_PREV] = a_obs
         if task == TASK_SLOT:
             sim[S_SLOT_PREV] = slot.slot_error(sim[S_REF : S_REF + 6], est)
-    e_obs = -1.0
     if task == TASK_SLOT:
-        s_obs = slot.observe(sim, cfg, est, a_obs, obs)
+        s_obs, e_obs = slot.observe(sim, cfg, est, a_obs, obs)
         sim[S_SLOT_PREV] = s_obs
         n_task = slot.N_OBS
     else:
@@ -158,7 +157,7 @@ def _finish(  # type: ignore[no-untyped-def]
     info[I_TIME] = sim[S_TIME]
     info[I_STEP_DV] = step_dv
     info[I_RHO] = sim[S_RHO]
-    info[I_ECC] = e_obs if not noisy and e_obs >= 0.0 else rv2coe(x, y, z, sim[3], sim[4], sim[5], cfg[C_MU])[2]
+    info[I_ECC] = e_obs if not noisy else rv2coe(x, y, z, sim[3], sim[4], sim[5], cfg[C_MU])[2]
     if cfg[C_OBSERVE_SPACECRAFT] != 0.0:  # the realistic tasks' keys (OrbitKeep-v0 does not report them)
         info[I_SUNLIT] = 1.0 if sim[S_SUNLIT] >= 0.5 else 0.0
         fm = spacecraft.force_model(cfg, sim, 0.0)

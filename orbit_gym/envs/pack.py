@@ -9,6 +9,7 @@ from numpy.typing import NDArray
 
 from orbit_gym.physics import G0, J2_EARTH, MU_EARTH, R_EARTH, ForceModel, NRLMSISTable, PiecewiseExponential
 from orbit_gym.physics.atmosphere import floored_table
+from orbit_gym.physics.forces import P_J2, P_OMEGA
 from orbit_gym.physics.integrators import METHODS
 from orbit_gym.physics.nrlmsis import daily_indices
 from orbit_gym.physics.space_weather import history
@@ -110,8 +111,8 @@ def pack_config(
     cfg[C_PARAMS:] = fm.params
     cfg[C_MU] = MU_EARTH
     cfg[C_RE] = R_EARTH
-    cfg[C_J2] = fm.params[2]
-    cfg[C_OMEGA] = fm.params[4]
+    cfg[C_J2] = fm.params[P_J2]
+    cfg[C_OMEGA] = fm.params[P_OMEGA]
     cfg[C_CDA] = config.drag_coefficient * config.drag_area_m2 if config.drag else 0.0
     cfg[C_DRY] = wet - config.propellant_kg
     cfg[C_PROP0] = config.propellant_kg

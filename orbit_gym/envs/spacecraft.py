@@ -42,7 +42,7 @@ from orbit_gym.physics.forces import (
     model_tuple,
 )
 from orbit_gym.physics.integrators import integrate
-from orbit_gym.physics.nrlmsis import history_indices, row_into
+from orbit_gym.physics.nrlmsis import ROW_LENGTH, history_indices, row_into
 from orbit_gym.physics.shadow import shadow_kernel
 
 from .layout import (
@@ -97,8 +97,6 @@ NO_WINDOW = -1e18
 
 def window_shape(ephemeris: bool, msis: bool) -> tuple[int, int]:
     """Shape of one satellite's ephemeris window: Sun and Moon, then the NRLMSIS row when `msis`."""
-    from orbit_gym.physics.nrlmsis import ROW_LENGTH
-
     if not ephemeris:
         return (4, 6)
     return (WINDOW_ROWS, EPH_ATM_COLUMN + (ROW_LENGTH if msis else 0))

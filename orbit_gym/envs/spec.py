@@ -147,4 +147,3 @@ SLOT_KEEP = TaskSpec(
     True,
     (*CONTRACT, *SLOT_REWARDS, *COMMON, *SPACECRAFT, ("slot_error_m", I_SLOT), ("in_window", I_IN_WINDOW)),
 )
-TASKS = {t.env_id: t for t in (ORBIT_KEEP, ORBIT_KEEP_REALISTIC, SLOT_KEEP)}

@@ -127,7 +127,7 @@ def test_the_sunlit_fraction_matches_the_shadow_geometry_of_the_date() -> None:
         r, v = s[0:3], s[3:6]
         h = np.cross(r, v)
         when = seconds_since_j2000("2021-03-20") + info["sim_time_s"]
-        sun = sun_position(_iso(when))
+        sun = sun_position(when)  # seconds since J2000
         beta = math.asin(float(np.dot(h / np.linalg.norm(h), sun / np.linalg.norm(sun))))
         a = float(np.linalg.norm(r))
         c = math.sqrt(1.0 - (R_EARTH / a) ** 2) / math.cos(beta)
@@ -135,12 +135,6 @@ def test_the_sunlit_fraction_matches_the_shadow_geometry_of_the_date() -> None:
         lit.append(info["sunlit"])
     assert 1.0 - np.mean(lit) == pytest.approx(np.mean(expected), abs=0.03)
     assert 0.25 < np.mean(expected) < 0.42  # a real shadow season (beta small at the equinox)
-
-
-def _iso(seconds: float) -> str:
-    from orbit_gym.physics.time import to_datetime
-
-    return to_datetime(seconds).isoformat()
 
 
 def test_full_thrust_for_two_days_delivers_less_than_the_unconstrained_delta_v() -> None:

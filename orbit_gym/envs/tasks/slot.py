@@ -99,9 +99,9 @@ def move_slot(sim, cfg, table, eph, t_start: float, steps: int) -> None:  # type
 @njit(cache=True, error_model="numpy")
 def observe(
     sim: NDArray[np.float64], cfg: NDArray[np.float64], est: NDArray[np.float64], a_obs: float, obs: NDArray[np.float32]
-) -> float:
+) -> tuple[float, float]:
     """The task's observation from the estimate `est` and its tracked sma `a_obs` [m]; returns the observed
-    slot error [m] (S_SLOT_PREV and S_A_PREV hold the previous decision's)."""
+    slot error [m] and the estimate's eccentricity (S_SLOT_PREV and S_A_PREV hold the previous decision's)."""
     s_obs = slot_error(sim[S_REF : S_REF + 6], est)
     wbox = cfg[C_WINDOW_BOX] / cfg[C_WINDOW] + 1.0
     box = cfg[C_SMA_OBS_MAX]
@@ -109,8 +109,7 @@ def observe(
     obs[O_SLOT_RATE] = clip((s_obs - sim[S_SLOT_PREV]) / cfg[C_SLOT_RATE_SCALE], -RATE_OBS_MAX, RATE_OBS_MAX)
     obs[O_SMA] = clip((a_obs - cfg[C_A_TARGET]) / cfg[C_BAND], -box, box)
     obs[O_RATE] = clip((a_obs - sim[S_A_PREV]) / cfg[C_RATE_SCALE], -RATE_OBS_MAX, RATE_OBS_MAX)
-    observe_orbit(sim, cfg, est, obs, O_ORBIT)
-    return s_obs
+    return s_obs, observe_orbit(sim, cfg, est, obs, O_ORBIT)
 
 
 @njit(cache=True, error_model="numpy")
