@@ -1,14 +1,16 @@
 """Evaluate policies side by side on the same pinned scenarios of a task.
 
-    python agents/evaluate.py --policy deadband --policy feedback --policy agents/pretrained --out eval/
-    python agents/evaluate.py --env SlotKeep-v0 --policy slot_deadband --policy noop
+    python agents/evaluate.py --policy deadband --policy feedback --policy agents/pretrained/OrbitKeep-v0/ppo/seed0
+    python agents/evaluate.py --env SlotKeep-v0 --policy slot_mpc --policy slot_deadband --policy noop
 
 `--env` is the task (default: the one the trained policies were trained on,
 else OrbitKeep-v0); a controller must read that task's observation
-(`noop`, `deadband`, `feedback` on the band tasks, `slot_deadband` and `noop`
-on SlotKeep-v0). `--policy` is repeatable: a controller, a training run folder
-(its model.zip), or a model file: model.zip, best_model.zip, a checkpoint
-(checkpoints/ppo_<n>_steps.zip) or an rl_zoo3 run's model. Each model runs
+(`noop`, `deadband`, `feedback`, `kalman_feedback`, `mpc` on the band tasks;
+`slot_deadband`, `slot_mpc` and `noop` on SlotKeep-v0). `--policy` is
+repeatable: a controller, a training run folder (its model.zip; PPO,
+RecurrentPPO or SAC, as its config.yml says), or a model file: model.zip,
+best_model.zip, a checkpoint
+(checkpoints/<algo>_<n>_steps.zip) or an rl_zoo3 run's model. Each model runs
 with its own normalisation statistics, frozen (agents/runs.py pairs them:
 vecnormalize.pkl, best_vecnormalize.pkl, the checkpoint's own file), or
 with the file named after `::` (`--policy MODEL.zip::STATS.pkl`).
@@ -31,6 +33,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import re
 import shutil
 import sys
 import tempfile
@@ -43,6 +46,7 @@ from runs import (
     MODEL,
     Parser,
     UserError,
+    algo_class,
     check_env_kwargs,
     env_kwargs_arg,
     positive,
@@ -82,7 +86,8 @@ class Policy:
 
 
 def load_policy(spec: str, n_envs: int, override: dict[str, Any] | None, notes: list[str]) -> Policy:
-    """A controller by name, or a trained PPO model (run folder or model file) with its own statistics."""
+    """A controller by name, or a trained model (run folder or model file; PPO, RecurrentPPO or SAC, as its
+    config.yml says) with its own statistics."""
     if spec in CONTROLLERS:
         return Policy(spec, CONTROLLERS[spec]())
     spec_model, _, spec_stats = spec.partition("::")  # MODEL.zip::STATS.pkl names the statistics explicitly
@@ -109,13 +114,13 @@ def load_policy(spec: str, n_envs: int, override: dict[str, Any] | None, notes: 
     env_kwargs = trained if override is None else override
     if override is not None and override != trained:
         notes.append(f"{spec}: trained with env kwargs {trained}, evaluated with {override} (--env-kwargs)")
-    from stable_baselines3 import PPO
     from stable_baselines3.common.vec_env import VecNormalize
 
     from orbit_gym.sb3 import OrbitKeepSB3VecEnv
 
+    algo = "ppo" if config is None else str(config.get("algo", "ppo"))
     try:
-        model = PPO.load(str(model_file), device="cpu")
+        model = algo_class(algo).load(str(model_file), device="cpu")
     except Exception as exc:  # zipfile.BadZipFile, pickle errors, ...: all mean the same to the user
         raise UserError(f"--policy {spec!r}: cannot load model {model_file}: {exc}") from None
     try:
@@ -127,6 +132,8 @@ def load_policy(spec: str, n_envs: int, override: dict[str, Any] | None, notes: 
     normalizer.training = False
     normalizer.norm_reward = False
     name = path.name if path.is_dir() else (model_file.parent.name if model_file.name == MODEL else model_file.stem)
+    if re.fullmatch(r"seed\d+", name):  # the shipped layout, <env id>/<algo>/seed<k>/: say which algorithm
+        name = f"{algo}-{name}"
     return Policy(name, model, normalizer, env_kwargs, env_id)
 
 
@@ -170,6 +177,7 @@ def run_episodes(
     thrust = np.full((steps, episodes, 3), np.nan)
     dv = np.full((steps, episodes), np.nan)
     drag_dv = np.full((steps, episodes), np.nan)
+    density_sum = np.zeros(episodes)
     propellant0 = info["propellant_kg"].copy()
     propellant = propellant0.copy()
     ended_early = np.zeros(episodes, dtype=bool)
@@ -186,6 +194,8 @@ def run_episodes(
         dv[t] = np.where(alive, info["delta_v_mps"], np.nan)
         drag_dv[t] = np.where(alive, info["drag_delta_v_mps"], np.nan)
         propellant = np.where(alive, info["propellant_kg"], propellant)
+        if "density_kg_m3" in info:
+            density_sum += np.where(alive, info["density_kg_m3"], 0.0)
         ended_early |= alive & terminated
         alive &= ~(terminated | truncated)
         if not alive.any():
@@ -213,8 +223,11 @@ def run_episodes(
         "propellant_used_kg": (propellant0 - propellant).tolist(),
         "ended_early": ended_early.tolist(),
         "return_bound": bound.tolist(),
+        "steps": np.sum(~np.isnan(errors), axis=0).tolist(),
         **{f"sum_{k}": v.tolist() for k, v in rewards_sum.items()},
     }
+    if "density_kg_m3" in info:
+        per_episode["mean_density_kg_m3"] = (density_sum / np.maximum(per_episode["steps"], 1)).tolist()
     if slot_task:
         window = env.config.window_m  # type: ignore[attr-defined]
         per_episode["time_in_window"] = (np.nansum(np.abs(slot_errors) <= window, axis=0) / steps).tolist()
@@ -268,14 +281,20 @@ def markdown_table(results: dict[str, dict[str, Any]], episodes: int, seed: int)
     rows = []
     for name, r in results.items():
         s = r["summary"]
-        eff = "—" if s["delta_v_efficiency"] is None else f"{s['delta_v_efficiency']:.3f}"
-        window = f"{100 * s['time_in_window']:.2f} % | {s['rms_slot_error_m']:.0f} | " if slot else ""
+        eff, window = table_cells(s, slot)
         rows.append(
             f"| {name} | {s['return_mean']:.1f} ± {s['return_std']:.1f} | {window}{100 * s['time_in_band']:.2f} % "
             f"| {s['rms_sma_error_m']:.1f} | {s['max_abs_sma_error_m']:.1f} | {s['delta_v_mps']:.3f} "
             f"| {s['drag_delta_v_mps']:.3f} | {eff} | {s['propellant_used_kg']:.4f} | {s['episodes_ended_early']} |"
         )
     return head + "\n".join(rows) + "\n"
+
+
+def table_cells(s: dict[str, Any], slot: bool) -> tuple[str, str]:
+    """The efficiency cell ("—" without thrust) and the slot cells (time in window, RMS slot error) of a row."""
+    eff = "—" if s["delta_v_efficiency"] is None else f"{s['delta_v_efficiency']:.3f}"
+    window = f"{100 * s['time_in_window']:.2f} % | {s['rms_slot_error_m']:.0f} | " if slot else ""
+    return eff, window
 
 
 def plot(name: str, result: dict[str, Any], path: Path) -> None:
@@ -345,7 +364,7 @@ def parse_args(argv: list[str] | None) -> Any:
         "--policy",
         action="append",
         required=True,
-        help="a controller (noop, deadband, feedback, kalman_feedback, slot_deadband), RUN_DIR, MODEL.zip[::STATS.pkl]",
+        help=f"a controller ({', '.join(CONTROLLERS)}), RUN_DIR, MODEL.zip[::STATS.pkl]",
     )
     p.add_argument("--episodes", type=positive, default=20)
     p.add_argument("--seed", type=int, default=1000, help="episode k uses seed + k")
@@ -430,21 +449,27 @@ def main(argv: list[str] | None = None) -> int:
                 record_video(p, args.seed + k, p.env_kwargs or {}, steps, staging / f"{p.name}_episode{k}.mp4", env_id)
                 report["files"].append(f"{p.name}_episode{k}.mp4")
         (staging / "metrics.json").write_text(json.dumps(report, indent=2))
-        args.out.mkdir(exist_ok=True)
-        for stale in _previous_files(args.out):  # an earlier evaluation's pictures must not pass for this one's
-            (args.out / stale).unlink(missing_ok=True)
-        for f in staging.iterdir():
-            os.replace(f, args.out / f.name)
+        publish(staging, args.out, "metrics.json")
     finally:
         shutil.rmtree(staging, ignore_errors=True)
     print((args.out / "metrics.md").read_text())
     return 0
 
 
-def _previous_files(out: Path) -> list[str]:
-    """The files an earlier evaluation wrote into `out` (listed in its metrics.json)."""
+def publish(staging: Path, out: Path, index: str) -> None:
+    """Move the staged files into `out`, first removing what an earlier run listed in its `index` json (its
+    pictures must not pass for this run's)."""
+    out.mkdir(exist_ok=True)
+    for stale in _previous_files(out, index):
+        (out / stale).unlink(missing_ok=True)
+    for f in staging.iterdir():
+        os.replace(f, out / f.name)
+
+
+def _previous_files(out: Path, index: str) -> list[str]:
+    """The files an earlier run wrote into `out` (listed under "files" in its `index` json)."""
     try:
-        files = json.loads((out / "metrics.json").read_text()).get("files", [])
+        files = json.loads((out / index).read_text()).get("files", [])
     except (OSError, ValueError, AttributeError):
         return []
     return [f for f in files if isinstance(f, str) and "/" not in f and not f.startswith(".")]

@@ -1,10 +1,10 @@
-"""Run folders: the layout train_ppo.py writes and evaluate.py reads, and the scripts' input errors.
+"""Run folders: the layout train.py writes and evaluate.py reads, and the scripts' input errors.
 
 A run folder holds config.yml (env id, seed, env kwargs, hyperparameters and
 the run settings), model.zip + vecnormalize.pkl (the final model and its
 normalisation statistics), best_model.zip + best_vecnormalize.pkl (the best
 evaluation so far, with the statistics of that moment), evaluations.npz,
-checkpoints/ppo_<n>_steps.zip + checkpoints/ppo_vecnormalize_<n>_steps.pkl,
+checkpoints/<algo>_<n>_steps.zip + checkpoints/<algo>_vecnormalize_<n>_steps.pkl,
 command.txt and tb/. Every model file has exactly one statistics file
 (`stats_for`), so no model is ever paired with another moment's statistics.
 """
@@ -26,7 +26,8 @@ STATS = "vecnormalize.pkl"
 BEST = "best_model.zip"
 BEST_STATS = "best_vecnormalize.pkl"
 CHECKPOINTS = "checkpoints"
-PREFIX = "ppo"
+ALGOS = ("ppo", "recurrent_ppo", "sac")
+"""the algorithms train.py trains (the checkpoint prefix is the name)"""
 RUN_FILES = (CONFIG, MODEL, STATS, BEST, BEST_STATS, "evaluations.npz", "command.txt")
 _CHECKPOINT = re.compile(r"(?P<prefix>.+)_(?P<steps>\d+)_steps\.zip")
 
@@ -83,7 +84,7 @@ def check_env_kwargs(kwargs: dict[str, Any], flag: str = "--env-kwargs", env_id:
 
 
 def checkpoint_stats(model_file: Path) -> Path | None:
-    """checkpoints/ppo_<n>_steps.zip -> checkpoints/ppo_vecnormalize_<n>_steps.pkl (None: not a checkpoint)."""
+    """checkpoints/<algo>_<n>_steps.zip -> checkpoints/<algo>_vecnormalize_<n>_steps.pkl (None: not one)."""
     m = _CHECKPOINT.fullmatch(model_file.name)
     if m is None:
         return None
@@ -93,7 +94,7 @@ def checkpoint_stats(model_file: Path) -> Path | None:
 def newest_checkpoint(folder: Path) -> tuple[Path, Path] | None:
     """(model, statistics) of the run's newest checkpoint that has both files, or None."""
     found = []
-    for f in (folder / CHECKPOINTS).glob(f"{PREFIX}_*_steps.zip"):
+    for f in (folder / CHECKPOINTS).glob("*_steps.zip"):
         m = _CHECKPOINT.fullmatch(f.name)
         stats = checkpoint_stats(f)
         if m is not None and stats is not None and stats.is_file():
@@ -143,6 +144,23 @@ def run_config(model_file: Path) -> dict[str, Any] | None:
     return None
 
 
+def algo_class(algo: str) -> Any:
+    """The Stable-Baselines3 (or sb3-contrib) class of a name in ALGOS (imports it)."""
+    if algo == "recurrent_ppo":
+        from sb3_contrib import RecurrentPPO
+
+        return RecurrentPPO
+    if algo == "sac":
+        from stable_baselines3 import SAC
+
+        return SAC
+    if algo == "ppo":
+        from stable_baselines3 import PPO
+
+        return PPO
+    raise UserError(f"algo: {algo!r} is not one of {', '.join(ALGOS)}")
+
+
 def holds_a_run(folder: Path) -> list[str]:
     """The run files already in `folder` (a fresh run must not mix with them)."""
     names = [n for n in RUN_FILES if (folder / n).exists()]
@@ -152,16 +170,17 @@ def holds_a_run(folder: Path) -> list[str]:
 
 
 __all__ = [
+    "ALGOS",
     "BEST",
     "BEST_STATS",
     "CHECKPOINTS",
     "CONFIG",
     "MODEL",
-    "PREFIX",
     "STATS",
     "HelpFormatter",
     "Parser",
     "UserError",
+    "algo_class",
     "check_env_kwargs",
     "checkpoint_stats",
     "env_kwargs_arg",

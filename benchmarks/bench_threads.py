@@ -13,7 +13,7 @@ every measurement runs in a fresh worker process, for three settings:
    machine and under a concurrent load of two busy-looping processes started
    by this script (one per core), in interleaved rounds.
 2. SB3 PPO through the bridge (16 envs, n_steps 256, torch.set_num_threads(1)
-   as agents/train_ppo.py sets it): fps, idle and loaded, and the torch thread
+   as agents/train.py sets it): fps, idle and loaded, and the torch thread
    count after training.
 
 Bars (issue "Robustness first"): vector env loaded >= 0.5x idle with the

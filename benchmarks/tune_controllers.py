@@ -1,11 +1,14 @@
 """The documented searches behind the classical laws' defaults (a script, not a test): small grids on 20
 training seeds (0..19) of each law's task at its defaults, ranked by mean return.
 
-    .venv/bin/python benchmarks/tune_controllers.py [--law slot_deadband|kalman_feedback]
+    .venv/bin/python benchmarks/tune_controllers.py [--law slot_deadband|kalman_feedback|mpc|slot_mpc]
 
-Budgets: SlotDeadband on SlotKeep-v0, gain x hysteresis, 3 x 3 = 9 settings; KalmanFeedback on
-OrbitKeepRealistic-v0, rate noise x gain, 3 x 3 = 9 settings; 20 episodes of 10 days each. The held-out
-seeds of benchmarks/headroom.py (1000 on) are never used here.
+Budgets, 20 episodes of 10 days each per setting: SlotDeadband on SlotKeep-v0, gain x hysteresis, 3 x 3 = 9
+settings; KalmanFeedback on OrbitKeepRealistic-v0, rate noise x gain, 3 x 3 = 9; MPC on
+OrbitKeepRealistic-v0, horizon x propellant weight, 3 x 3 = 9; SlotMPC on SlotKeep-v0, horizon x sma
+weight, 3 x 3 = 9. (The RL budget beside it: none; the agents train once per seed with their zoo-format
+defaults, agents/hyperparams/.) The held-out seeds of benchmarks/headroom.py and agents/benchmark.py (1000
+on) are never used here.
 """
 
 from __future__ import annotations
@@ -19,7 +22,7 @@ from typing import Any
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "agents"))
 from evaluate import Policy, run_episodes
 
-from orbit_gym.controllers import Controller, KalmanFeedback, SlotDeadband
+from orbit_gym.controllers import MPC, Controller, KalmanFeedback, SlotDeadband, SlotMPC
 
 
 def slot_grid() -> list[tuple[dict[str, Any], Controller]]:
@@ -36,7 +39,26 @@ def kalman_grid() -> list[tuple[dict[str, Any], Controller]]:
     ]
 
 
-SEARCHES = {"slot_deadband": ("SlotKeep-v0", slot_grid), "kalman_feedback": ("OrbitKeepRealistic-v0", kalman_grid)}
+def mpc_grid() -> list[tuple[dict[str, Any], Controller]]:
+    return [
+        ({"horizon": h, "propellant_weight": w}, MPC(horizon=h, propellant_weight=w))
+        for h, w in itertools.product((18, 36, 72), (0.01, 0.05, 0.2))
+    ]
+
+
+def slot_mpc_grid() -> list[tuple[dict[str, Any], Controller]]:
+    return [
+        ({"horizon": h, "sma_weight": w}, SlotMPC(horizon=h, sma_weight=w))
+        for h, w in itertools.product((18, 36, 72), (0.03, 0.1, 0.3))
+    ]
+
+
+SEARCHES = {
+    "slot_deadband": ("SlotKeep-v0", slot_grid),
+    "kalman_feedback": ("OrbitKeepRealistic-v0", kalman_grid),
+    "mpc": ("OrbitKeepRealistic-v0", mpc_grid),
+    "slot_mpc": ("SlotKeep-v0", slot_mpc_grid),
+}
 
 
 def search(law: str) -> None:

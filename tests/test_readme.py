@@ -71,7 +71,7 @@ def test_files_the_readme_shows_are_in_the_repository() -> None:
     assert images
     for path in images:
         assert (ROOT / path).is_file(), path
-    assert (ROOT / "agents" / "pretrained" / "eval" / "metrics.md").read_text().strip() in README
+    assert (ROOT / "agents" / "pretrained" / "benchmark" / "results.md").is_file()  # its tables: test_pretrained
 
 
 def test_atmosphere_block_runs() -> None:

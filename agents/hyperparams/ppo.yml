@@ -1,5 +1,5 @@
 # PPO hyperparameters, keyed by env id in rl-baselines3-zoo's format (plain YAML, no eval).
-# Used by agents/train_ppo.py, and by `python -m rl_zoo3.train --algo ppo --env OrbitKeep-v0
+# Used by agents/train.py --algo ppo, and by `python -m rl_zoo3.train --algo ppo --env OrbitKeep-v0
 # --gym-packages orbit_gym --conf-file agents/hyperparams/ppo.yml`.
 OrbitKeep-v0: &orbit_keep
   n_envs: 16
@@ -22,9 +22,12 @@ OrbitKeep-v0: &orbit_keep
       pi: [64, 64]
       vf: [64, 64]
 
-# The realistic tasks start from OrbitKeep-v0's settings (YAML merge keys); not tuned for them yet.
+# The realistic tasks take OrbitKeep-v0's settings (YAML merge keys; no tuning of their own) with a
+# larger budget: 2 M steps, ~6 min here.
 OrbitKeepRealistic-v0:
   <<: *orbit_keep
+  n_timesteps: 2000000
 
 SlotKeep-v0:
   <<: *orbit_keep
+  n_timesteps: 2000000

@@ -70,17 +70,6 @@ def test_sb3_evaluate_policy_accepts_the_controllers() -> None:
     assert 30.0 < mean <= 50.0 and std >= 0.0
 
 
-def test_the_shipped_policy_meets_the_bar() -> None:
-    pytest.importorskip("stable_baselines3")
-    from evaluate import load_policy
-
-    pretrained = Path(__file__).resolve().parents[2] / "agents" / "pretrained"
-    policy = load_policy(str(pretrained), SEEDS, None, [])
-    s = run_episodes(policy, SEEDS, 1000, policy.env_kwargs or {})["summary"]
-    assert s["time_in_band"] >= 0.99
-    assert s["delta_v_efficiency"] >= 0.9
-
-
 def test_plotted_means_hold_ended_episodes_at_their_last_value() -> None:
     """Episodes that end early must not pull the plotted cumulative delta-v down (noop's drag line once fell)."""
     from evaluate import _held

@@ -13,8 +13,9 @@ import pytest
 pytest.importorskip("stable_baselines3")
 
 ROOT = Path(__file__).resolve().parents[2]
-TRAIN = [sys.executable, str(ROOT / "agents" / "train_ppo.py")]
+TRAIN = [sys.executable, str(ROOT / "agents" / "train.py")]
 EVALUATE = [sys.executable, str(ROOT / "agents" / "evaluate.py")]
+BENCHMARK = [sys.executable, str(ROOT / "agents" / "benchmark.py")]
 SMALL = [
     "--n-envs",
     "4",
@@ -277,7 +278,8 @@ def test_unknown_policy_name_fails_cleanly(tmp_path: Path) -> None:
     done = _run([*EVALUATE, "--policy", "pid", "--out", str(out)])
     assert (
         done.returncode == 2
-        and "--policy 'pid': not a controller (noop, deadband, feedback, kalman_feedback, slot_deadband)" in done.stderr
+        and "--policy 'pid': not a controller (noop, deadband, feedback, kalman_feedback, mpc, slot_deadband, slot_mpc)"
+        in done.stderr
     )
     assert not out.exists()
 
@@ -320,3 +322,77 @@ def test_train_and_evaluate_on_a_realistic_task(tmp_path: Path) -> None:
     assert report["env_id"] == "OrbitKeepRealistic-v0"  # the task the run was trained on
     resumed = _run([*TRAIN, "--out", str(run), "--resume", "--env", "SlotKeep-v0"])
     assert resumed.returncode == 2 and "--env: a resumed run keeps its 'OrbitKeepRealistic-v0'" in resumed.stderr
+
+
+def test_train_ppo_is_train_with_algo_ppo(tmp_path: Path) -> None:
+    wrapper = [sys.executable, str(ROOT / "agents" / "train_ppo.py")]
+    done = _run([*wrapper, "--out", str(tmp_path / "r"), "--n-envs", "0"])
+    assert done.returncode == 2 and "--n-envs: must be an integer >= 1" in done.stderr
+    changed = _run([*TRAIN, "--algo", "sac", "--resume", "--out", str(tmp_path / "r")])
+    assert changed.returncode == 2 and "not found (not a run folder)" in changed.stderr
+
+
+@pytest.fixture(scope="module")
+def tiny_runs(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A pretrained-style folder: a tiny run of each algorithm on SlotKeep-v0 (<env id>/<algo>/seed0)."""
+    root = tmp_path_factory.mktemp("pretrained")
+    for algo in ("ppo", "recurrent_ppo", "sac"):
+        out = root / "SlotKeep-v0" / algo / "seed0"
+        done = _run([*TRAIN, "--algo", algo, "--env", "SlotKeep-v0", "--out", str(out), "--total-timesteps", "2048",
+                     *SMALL])  # fmt: skip
+        assert done.returncode == 0, (algo, done.stderr)
+        assert re.search(r"threads: torch 1, numba (workqueue|no parallel launch) ", done.stdout), done.stdout
+        assert f"algo: {algo}" in (out / "config.yml").read_text()
+        assert (out / "model.zip").is_file() and (out / "vecnormalize.pkl").is_file()
+        assert list((out / "checkpoints").glob(f"{algo}_*_steps.zip")), algo
+    return root
+
+
+@pytest.mark.slow
+def test_every_algorithm_trains_and_evaluates(tiny_runs: Path, tmp_path: Path) -> None:
+    runs = [str(tiny_runs / "SlotKeep-v0" / algo / "seed0") for algo in ("ppo", "recurrent_ppo", "sac")]
+    out = tmp_path / "eval"
+    done = _run([*EVALUATE, *[a for r in runs for a in ("--policy", f"{r}/model.zip")], "--policy", "slot_mpc",
+                 "--episodes", "2", "--out", str(out)])  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    report = json.loads((out / "metrics.json").read_text())
+    assert report["env_id"] == "SlotKeep-v0"
+    assert set(report["policies"]) == {"ppo-seed0", "recurrent_ppo-seed0", "sac-seed0", "slot_mpc"}
+
+
+@pytest.mark.slow
+def test_benchmark_quick_writes_every_metric(tiny_runs: Path, tmp_path: Path) -> None:
+    import math
+
+    out = tmp_path / "bench"
+    done = _run([*BENCHMARK, "--quick", "--env", "SlotKeep-v0", "--pretrained", str(tiny_runs), "--out", str(out)])
+    assert done.returncode == 0, done.stderr
+    results = json.loads((out / "results.json").read_text())
+    task = results["tasks"]["SlotKeep-v0"]
+    assert set(task["policies"]) == {"noop", "slot_deadband", "slot_mpc", "ppo", "recurrent_ppo", "sac"}
+    assert task["best_classical"] in ("slot_deadband", "slot_mpc")
+    for name, row in task["policies"].items():
+        for key in ("return_iqm", "return_mean", "time_in_band", "time_in_window", "rms_sma_error_m",
+                    "rms_slot_error_m", "delta_v_mps", "drag_delta_v_mps"):  # fmt: skip
+            assert math.isfinite(row[key]), (name, key)
+        low, high = row["return_iqm_ci95"]
+        assert low <= row["return_iqm"] <= high, name
+        if name != task["best_classical"]:
+            paired = row["paired_vs_best_classical"]
+            assert paired["ci95"][0] <= paired["mean"] <= paired["ci95"][1], name
+    assert math.isfinite(task["optimum_mean"]) and task["scenario_spread"]["mean_density_kg_m3"]["min"] > 0
+    for f in results["files"]:
+        assert (out / f).stat().st_size > 1000, f
+    assert "| slot_mpc | 1 |" in (out / "results.md").read_text()
+
+
+def test_benchmark_refuses_bad_input(tmp_path: Path) -> None:
+    for args, message in (
+        (["--seed", "5"], "--seed: 5 overlaps the training and tuning seeds"),
+        (["--pretrained", str(tmp_path / "none")], "is not a folder"),
+        (["--episodes", "0"], "--episodes: must be an integer >= 1"),
+    ):
+        done = _run([*BENCHMARK, *args, "--out", str(tmp_path / "b")])
+        assert done.returncode == 2 and message in done.stderr, done.stderr
+        assert len(done.stderr.strip().splitlines()) == 1
+    assert not (tmp_path / "b").exists()

@@ -1,0 +1,322 @@
+"""The benchmark: every classical law and every shipped trained policy on every task, with honest statistics.
+
+    python agents/benchmark.py --out agents/pretrained/benchmark   # the published table (~5 min here)
+    python agents/benchmark.py --quick --out /tmp/bench  # a smoke run: 4 short episodes a task (CI)
+
+For each task (`--env`, repeatable; default all): the classical controllers that read its observation, and
+every trained policy in `--pretrained` (default agents/pretrained/<env id>/<algo>/seed<k>/, made by
+agents/train_pretrained.py), run on the same `--episodes` held-out scenarios (seed `--seed` + k; the
+training runs use seeds 0-2 and their evaluations 10,000 on, the controllers' tuning 0-19). Per task and
+policy it reports:
+
+- return: interquartile mean (IQM) with a 95 % stratified-bootstrap confidence interval (rliable; Agarwal
+  et al., "Deep RL at the edge of the statistical precipice", NeurIPS 2021), over the pooled episodes of
+  every training seed (an RL algorithm's runs: seeds x episodes), and the mean;
+- the paired difference of return against the best classical law (highest IQM) on the same episodes: per
+  episode, the algorithm's mean over its seeds minus the law's, mean with a 95 % bootstrap interval;
+- time in band (time in window on SlotKeep-v0), RMS tracked error, delta-v spent, delta-v efficiency (drag
+  delta-v / delta-v spent: above 1 only by ending lower than the start, so it does not rank alone), episodes
+  ended early;
+- the physical upper bound of each: return <= the optimum (in band every step, giving back exactly drag's
+  delta-v; from the laws that flew the whole episode), time in band <= 100 %, delta-v >= drag delta-v;
+- the spread of the scenarios: density scale and mean density at the spacecraft over the episodes;
+- performance profiles: the fraction of episodes whose return / optimum exceeds tau.
+
+Writes DIR/results.json, DIR/results.md and DIR/<env id>_profile.png, DIR/<env id>_iqm.png (staged, then
+moved in: a failed run leaves DIR as it was). Bad input exits with status 2 and one line.
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+import sys
+import tempfile
+import time
+import warnings
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from evaluate import Policy, load_policy, publish, run_episodes, table_cells
+from runs import ALGOS, MODEL, Parser, UserError, positive
+
+from orbit_gym import ENV_IDS
+from orbit_gym.controllers import CONTROLLERS
+
+PRETRAINED = Path(__file__).resolve().parent / "pretrained"
+QUICK_EPISODES, QUICK_DAYS, QUICK_REPS = 4, 0.5, 500
+"""--quick: episodes a task, episode length [days], bootstrap resamples"""
+REPS = 20_000
+"""bootstrap resamples of the full benchmark"""
+
+
+def parse_args(argv: list[str] | None) -> Any:
+    p = Parser(__doc__)
+    p.add_argument("--out", type=Path, default=Path("results"), help="folder of results.json, results.md, plots")
+    p.add_argument("--quick", action="store_true", help="4 episodes of half a day per task (a smoke run)")
+    p.add_argument("--env", action="append", choices=ENV_IDS, help="task ids (default: all)")
+    p.add_argument("--episodes", type=positive, default=50, help="held-out episodes per task")
+    p.add_argument("--seed", type=int, default=1000, help="episode k uses seed + k (held out: >= 1000)")
+    p.add_argument("--pretrained", type=Path, default=PRETRAINED, help="folder of <env id>/<algo>/seed<k>/")
+    return p.parse_args(argv)
+
+
+def policies_for(env_id: str, pretrained: Path, n: int, notes: list[str]) -> dict[str, list[Policy]]:
+    """{name: [policy per training seed]}: the controllers that read the task, then each algorithm's runs."""
+    found: dict[str, list[Policy]] = {
+        name: [Policy(name, cls())] for name, cls in CONTROLLERS.items() if env_id in cls.tasks
+    }
+    for algo in ALGOS:
+        runs = sorted((pretrained / env_id / algo).glob("seed*"))
+        loaded = [load_policy(str(run), n, None, notes) for run in runs if (run / MODEL).is_file()]
+        for policy, run in zip(loaded, runs, strict=False):
+            if policy.env_id != env_id:
+                raise UserError(f"--pretrained: {run} was trained on {policy.env_id}, not {env_id}")
+        if loaded:
+            found[algo] = loaded
+    return found
+
+
+def iqm_interval(scores: np.ndarray, reps: int) -> tuple[float, float, float]:
+    """(IQM, low, high) of a (runs, 1) score matrix: rliable's stratified bootstrap, 95 %, fixed seed."""
+    from rliable import library as rly
+    from rliable import metrics
+
+    with warnings.catch_warnings():  # rliable 1.2 hands arch its random_state, which arch 7 deprecates
+        warnings.filterwarnings("ignore", "random_state is deprecated", FutureWarning)
+        point, interval = rly.get_interval_estimates(
+            {"x": scores},
+            lambda x: np.array([metrics.aggregate_iqm(x)]),
+            reps=reps,
+            random_state=np.random.RandomState(0),
+        )
+    return float(point["x"][0]), float(interval["x"][0, 0]), float(interval["x"][1, 0])
+
+
+def mean_interval(values: np.ndarray, reps: int) -> tuple[float, float, float]:
+    """(mean, low, high): percentile bootstrap of the mean, 95 %, fixed seed."""
+    rng = np.random.default_rng(0)
+    means = values[rng.integers(0, len(values), (reps, len(values)))].mean(axis=1)
+    low, high = np.percentile(means, [2.5, 97.5])
+    return float(values.mean()), float(low), float(high)
+
+
+def evaluate_task(
+    env_id: str, policies: dict[str, list[Policy]], episodes: int, seed: int, env_kwargs: dict[str, Any], reps: int
+) -> dict[str, Any]:
+    """Every policy of one task on the same episodes; the statistics of each."""
+    per: dict[str, list[dict[str, Any]]] = {}
+    timing: dict[str, float] = {}
+    for name, runs in policies.items():
+        started = time.perf_counter()
+        per[name] = [run_episodes(p, episodes, seed, env_kwargs, env_id)["episodes"] for p in runs]
+        timing[name] = time.perf_counter() - started
+        print(f"  {env_id} {name}: {len(runs)} run(s) in {timing[name]:.1f} s", flush=True)
+    classical = [n for n, runs in policies.items() if runs[0].env_id is None]
+    slot = "time_in_window" in per[classical[0]][0]
+    # the optimum of an episode, from the classical laws that flew it to the end (drag depends a little on
+    # the path): in band every step and exactly drag's delta-v
+    bounds = np.array([per[n][0]["return_bound"] for n in classical])
+    whole = ~np.array([per[n][0]["ended_early"] for n in classical])
+    optimum = np.where(whole.any(axis=0), (bounds * whole).sum(axis=0) / np.maximum(whole.sum(axis=0), 1), np.nan)
+    returns = {n: np.array([run["return"] for run in of]) for n, of in per.items()}  # (seeds, episodes)
+    iqm = {n: iqm_interval(r.reshape(-1, 1), reps) for n, r in returns.items()}
+    best = max((n for n in classical if n != "noop"), key=lambda n: iqm[n][0])
+    table: dict[str, Any] = {}
+    for name, of_policy in per.items():
+        r = returns[name]
+        metric = lambda key, of=of_policy: np.array([run[key] for run in of], dtype=float)  # noqa: E731
+        spent, drag = metric("delta_v_mps"), metric("drag_delta_v_mps")
+        row = {
+            "kind": "classical" if name in classical else "trained",
+            "runs": [p.name for p in policies[name]],
+            "return_iqm": iqm[name][0],
+            "return_iqm_ci95": [iqm[name][1], iqm[name][2]],
+            "return_mean": float(r.mean()),
+            "return_mean_per_run": r.mean(axis=1).tolist(),
+            "returns": r.tolist(),
+            "paired_vs_best_classical": None,
+            "time_in_band": float(metric("time_in_band").mean()),
+            "rms_sma_error_m": float(metric("rms_sma_error_m").mean()),
+            "delta_v_mps": float(spent.mean()),
+            "drag_delta_v_mps": float(drag.mean()),
+            "delta_v_efficiency": float(drag.sum() / spent.sum()) if spent.sum() > 0 else None,
+            "ended_early": int(metric("ended_early").sum()),
+            "episodes": int(r.size),
+            "seconds": timing[name],
+            "normalized_return": (r / np.where(np.isfinite(optimum), optimum, np.nan)).tolist(),
+        }
+        if slot:
+            row["time_in_window"] = float(metric("time_in_window").mean())
+            row["rms_slot_error_m"] = float(metric("rms_slot_error_m").mean())
+        paired = {law: mean_interval(r.mean(axis=0) - returns[law][0], reps) for law in classical if law != name}
+        row["paired"] = {law: {"mean": m, "ci95": [lo, hi]} for law, (m, lo, hi) in paired.items()}
+        row["paired_vs_best_classical"] = row["paired"].get(best)
+        table[name] = row
+    first = per[classical[0]][0]
+    spread: dict[str, Any] = {"density_scale": _quantiles(first["density_scale"])}
+    if "mean_density_kg_m3" in first:
+        spread["mean_density_kg_m3"] = _quantiles(first["mean_density_kg_m3"])
+    return {
+        "best_classical": best,
+        "optimum_mean": float(np.nanmean(optimum)),
+        "optimum_per_episode": optimum.tolist(),
+        "scenario_spread": spread,
+        "policies": table,
+        "slot": slot,
+    }
+
+
+def _quantiles(values: list[float]) -> dict[str, float]:
+    v = np.asarray(values, dtype=float)
+    return {"min": float(v.min()), "median": float(np.median(v)), "max": float(v.max())}
+
+
+def markdown(env_id: str, task: dict[str, Any], episodes: int, seed: int) -> str:
+    slot = task["slot"]
+    spread = task["scenario_spread"]
+    lines = [
+        f"### {env_id}",
+        "",
+        f"{episodes} held-out episodes (seeds {seed}..{seed + episodes - 1}), the same for every policy; "
+        f"trained policies pool their training seeds. Optimum (mean): {task['optimum_mean']:.1f}. "
+        f"Best classical: `{task['best_classical']}`. Density scale {_span(spread['density_scale'], '.2f')}"
+        + (
+            f"; mean density at the spacecraft {_span(spread['mean_density_kg_m3'], '.2e')} kg/m^3."
+            if "mean_density_kg_m3" in spread
+            else "."
+        ),
+        "",
+        "| policy | runs | return IQM [95 % CI] | mean | paired Δ vs best classical [95 % CI] | "
+        + ("time in window | RMS slot error [m] | " if slot else "")
+        + "time in band | RMS sma error [m] | Δv [m/s] | drag Δv [m/s] | Δv efficiency | ended early |",
+        "|---|---|---|---|---|" + ("---|---|" if slot else "") + "---|---|---|---|---|---|",
+        "| *bound* | | ≤ optimum | ≤ optimum | | "
+        + ("≤ 100 % | ≥ 0 | " if slot else "")
+        + "≤ 100 % | ≥ 0 | ≥ drag Δv | | ≈ 1 | 0 |",
+    ]
+    for name, row in task["policies"].items():
+        low, high = row["return_iqm_ci95"]
+        paired = row["paired_vs_best_classical"]
+        diff = "—" if paired is None else f"{paired['mean']:+.1f} [{paired['ci95'][0]:+.1f}, {paired['ci95'][1]:+.1f}]"
+        eff, window = table_cells(row, slot)
+        lines.append(
+            f"| {name} | {len(row['runs'])} | {row['return_iqm']:.1f} [{low:.1f}, {high:.1f}] | "
+            f"{row['return_mean']:.1f} | {diff} | {window}{100 * row['time_in_band']:.2f} % | "
+            f"{row['rms_sma_error_m']:.1f} | {row['delta_v_mps']:.3f} | {row['drag_delta_v_mps']:.3f} | {eff} | "
+            f"{row['ended_early']} / {row['episodes']} |"
+        )
+    trained = [n for n, row in task["policies"].items() if row["kind"] == "trained"]
+    laws = [n for n, row in task["policies"].items() if row["kind"] == "classical" and n != "noop"]
+    if trained:
+        lines += ["", "Paired return differences, trained minus classical, same episodes (mean [95 % CI]):", ""]
+        lines += ["| trained | " + " | ".join(f"− {law}" for law in laws) + " |", "|---|" + "---|" * len(laws)]
+        for name in trained:
+            cells = [task["policies"][name]["paired"][law] for law in laws]
+            lines.append(f"| {name} | " + " | ".join(
+                f"{c['mean']:+.1f} [{c['ci95'][0]:+.1f}, {c['ci95'][1]:+.1f}]" for c in cells) + " |")  # fmt: skip
+    return "\n".join(lines) + "\n"
+
+
+def _span(q: dict[str, float], fmt: str) -> str:
+    return f"{q['min']:{fmt}} .. {q['max']:{fmt}} (median {q['median']:{fmt}})"
+
+
+def plots(env_id: str, task: dict[str, Any], folder: Path) -> list[str]:
+    """The performance profile (return / optimum) and the IQM intervals of one task."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+    from rliable import library as rly
+    from rliable import plot_utils
+
+    names = [n for n in task["policies"] if n != "noop"]
+    scores = {n: np.nan_to_num(np.array(task["policies"][n]["normalized_return"]).reshape(-1, 1)) for n in names}
+    taus = np.linspace(0.5, 1.05, 56)
+    np.random.seed(0)  # noqa: NPY002  rliable's profile bootstrap draws from numpy's global generator
+    profiles, cis = rly.create_performance_profile(scores, taus, reps=500)
+    fig = Figure(figsize=(7, 4), dpi=100)
+    FigureCanvasAgg(fig)
+    ax = fig.subplots()
+    plot_utils.plot_performance_profiles(profiles, taus, performance_profile_cis=cis, ax=ax,
+                                         xlabel="return / optimum (τ)", ylabel="fraction of episodes > τ")  # fmt: skip
+    ax.legend(names, fontsize=7, loc="lower left")
+    ax.set_title(f"{env_id}: performance profiles", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(folder / f"{env_id}_profile.png")
+
+    fig = Figure(figsize=(7, 0.45 * len(names) + 1.2), dpi=100)
+    FigureCanvasAgg(fig)
+    ax = fig.subplots()
+    for k, n in enumerate(names):
+        row = task["policies"][n]
+        low, high = row["return_iqm_ci95"]
+        ax.plot([low, high], [k, k], lw=6, alpha=0.5, color="tab:blue" if row["kind"] == "trained" else "tab:gray")
+        ax.plot([row["return_iqm"]], [k], "k|", ms=12)
+    ax.axvline(task["optimum_mean"], color="tab:green", ls="--", lw=1, label="optimum (mean)")
+    ax.set_yticks(range(len(names)), names, fontsize=8)
+    ax.set_xlabel("return: IQM and 95 % CI")
+    ax.set_title(f"{env_id}", fontsize=10)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(folder / f"{env_id}_iqm.png")
+    return [f"{env_id}_profile.png", f"{env_id}_iqm.png"]
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = parse_args(argv)
+    episodes = QUICK_EPISODES if args.quick else args.episodes
+    env_kwargs = {"episode_days": QUICK_DAYS} if args.quick else {}
+    reps = QUICK_REPS if args.quick else REPS
+    notes: list[str] = []
+    try:
+        if args.out.exists() and not args.out.is_dir():
+            raise UserError(f"--out: {args.out} is a file, not a folder")
+        if args.seed < 1000:
+            raise UserError(f"--seed: {args.seed} overlaps the training and tuning seeds (use >= 1000)")
+        if not args.pretrained.is_dir():
+            raise UserError(f"--pretrained: {args.pretrained} is not a folder")
+        tasks = args.env or list(ENV_IDS)
+        policies = {env_id: policies_for(env_id, args.pretrained, episodes, notes) for env_id in tasks}
+    except UserError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    for note in notes:
+        print(f"note: {note}")
+    import torch
+
+    torch.set_num_threads(1)
+    started = time.time()
+    results = {
+        "episodes": episodes,
+        "seed": args.seed,
+        "quick": args.quick,
+        "env_kwargs": env_kwargs,
+        "bootstrap_reps": reps,
+        "tasks": {},
+    }
+    sections = []
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    staging = Path(tempfile.mkdtemp(prefix=".bench-", dir=args.out.parent))
+    try:
+        files = ["results.json", "results.md"]
+        for env_id in tasks:
+            task = evaluate_task(env_id, policies[env_id], episodes, args.seed, env_kwargs, reps)
+            results["tasks"][env_id] = task
+            sections.append(markdown(env_id, task, episodes, args.seed))
+            files += plots(env_id, task, staging)
+        results["seconds"] = time.time() - started
+        results["files"] = files
+        command = "python agents/benchmark.py" + (" --quick" if args.quick else "") + " --out DIR"
+        head = f"Made by `{command}` in {results['seconds']:.0f} s.\n\n"
+        (staging / "results.md").write_text(head + "\n".join(sections))
+        (staging / "results.json").write_text(json.dumps(results, indent=1))
+        publish(staging, args.out, "results.json")
+    finally:
+        shutil.rmtree(staging, ignore_errors=True)
+    print((args.out / "results.md").read_text())
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

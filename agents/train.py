@@ -1,0 +1,335 @@
+"""Train PPO, RecurrentPPO or SAC on a task through the native vector env (Stable-Baselines3, sb3-contrib).
+
+    python agents/train.py --algo ppo --env OrbitKeep-v0 --out runs/ppo --seed 0
+    python agents/train.py --algo recurrent_ppo --env OrbitKeepRealistic-v0 --out runs/rppo
+    python agents/train.py --algo sac --env SlotKeep-v0 --out runs/sac
+
+Hyperparameters come from agents/hyperparams/<algo>.yml (keyed by env id, in
+rl-baselines3-zoo's format) and can be overridden on the command line. The
+run folder holds what reproduces and reloads the run (agents/runs.py):
+config.yml (algorithm, task, seed, env kwargs, hyperparameters, run
+settings), model.zip + vecnormalize.pkl, best_model.zip +
+best_vecnormalize.pkl, evaluations.npz and learning_curve.png,
+checkpoints/<algo>_<n>_steps.zip (each with its own statistics; SAC's replay
+buffer is not saved, so a resumed SAC run refills it), command.txt and
+TensorBoard logs (tb/: SB3's, and `orbit/` time in band, delta-v, drag
+delta-v and efficiency of the last 100 training episodes). Each evaluation
+prints one line; the run ends with a summary.
+
+Evaluation and checkpoint intervals default to a tenth and a fifth of the
+budget (at most 100k and 200k steps), so a short run still writes them.
+Ctrl-C or SIGTERM saves model.zip and vecnormalize.pkl; `--resume`
+continues a run folder (from its newest checkpoint if the run was killed),
+taking --total-timesteps, --eval-freq, --eval-episodes and
+--checkpoint-freq from the command line when given. Bad input exits with
+status 2, one line, and writes nothing.
+"""
+
+from __future__ import annotations
+
+import shlex
+import signal
+import sys
+from pathlib import Path
+from types import FrameType
+from typing import Any
+
+import yaml
+from runs import (
+    ALGOS,
+    BEST_STATS,
+    CHECKPOINTS,
+    CONFIG,
+    MODEL,
+    STATS,
+    Parser,
+    UserError,
+    algo_class,
+    check_env_kwargs,
+    env_kwargs_arg,
+    holds_a_run,
+    newest_checkpoint,
+    positive,
+)
+
+from orbit_gym import ENV_IDS
+
+ENV_ID = "OrbitKeep-v0"
+"""the default task"""
+HYPERPARAMS = Path(__file__).resolve().parent / "hyperparams"
+"""one file per algorithm: <algo>.yml"""
+_ON_POLICY = (
+    "n_steps",
+    "batch_size",
+    "n_epochs",
+    "gamma",
+    "gae_lambda",
+    "learning_rate",
+    "clip_range",
+    "ent_coef",
+    "vf_coef",
+    "max_grad_norm",
+    "policy_kwargs",
+)
+ALGO_KEYS: dict[str, tuple[str, ...]] = {
+    "ppo": _ON_POLICY,
+    "recurrent_ppo": _ON_POLICY,
+    "sac": (
+        "learning_rate",
+        "buffer_size",
+        "learning_starts",
+        "batch_size",
+        "tau",
+        "gamma",
+        "train_freq",
+        "gradient_steps",
+        "ent_coef",
+        "target_entropy",
+        "use_sde",
+        "policy_kwargs",
+    ),
+}
+"""the constructor arguments each algorithm takes from its hyperparameter entry"""
+RUN_SETTINGS = ("eval_freq", "eval_episodes", "checkpoint_freq")
+"""stored in config.yml["run"]; a resumed run keeps them unless given again"""
+
+
+def load_hyperparams(path: Path, env_id: str = ENV_ID) -> dict[str, Any]:
+    """The entry of `env_id` in the zoo-format file `path` (UserError when it has none)."""
+    try:
+        table = yaml.safe_load(path.read_text())
+    except (OSError, yaml.YAMLError) as exc:
+        raise UserError(f"--hyperparams: cannot read {path} ({exc})") from None
+    if not isinstance(table, dict) or env_id not in table:
+        raise UserError(f"--hyperparams: {path} has no entry for {env_id!r}")
+    return dict(table[env_id])
+
+
+def parse_args(argv: list[str] | None = None) -> Any:
+    p = Parser(__doc__)
+    p.add_argument("--algo", choices=ALGOS, default=None, help="algorithm of a new run (default ppo)")
+    p.add_argument("--out", type=Path, default=None, help="run folder (created; default runs/<algo>)")
+    p.add_argument("--env", choices=ENV_IDS, default=None, help=f"task id of a new run (default {ENV_ID})")
+    p.add_argument("--seed", type=int, default=None, help="seed of a new run (default 0)")
+    p.add_argument("--total-timesteps", type=positive, help="override n_timesteps (also when resuming)")
+    p.add_argument("--n-envs", type=positive, help="override n_envs (a new run only)")
+    p.add_argument("--env-kwargs", type=env_kwargs_arg, default=None, help="JSON, e.g. '{\"band_m\": 300}'")
+    p.add_argument(
+        "--hyperparams", type=Path, default=None, help="zoo-format file (default agents/hyperparams/<algo>.yml)"
+    )
+    p.add_argument("--eval-freq", type=positive, help="timesteps between evaluations (default: budget / 10, <= 100k)")
+    p.add_argument("--eval-episodes", type=positive, help="episodes per evaluation (default 8)")
+    p.add_argument("--checkpoint-freq", type=positive, help="timesteps between checkpoints (default: budget / 5)")
+    p.add_argument("--torch-threads", type=positive, default=1, help="1 is fastest for small MLPs on 2 cores")
+    p.add_argument("--resume", action="store_true", help="continue the run in --out")
+    p.add_argument("--no-progress-bar", action="store_true")
+    args = p.parse_args(argv)
+    if args.out is None:
+        args.out = Path("runs") / (args.algo or "ppo")
+    return args
+
+
+def plan(args: Any) -> tuple[dict[str, Any], Path | None, Path | None, list[str]]:
+    """(config, model to resume or None, its statistics or None, notes). Checks every input; writes nothing."""
+    out: Path = args.out
+    notes: list[str] = []
+    if out.exists() and not out.is_dir():
+        raise UserError(f"--out: {out} is a file, not a run folder")
+    if args.resume:
+        if not (out / CONFIG).is_file():
+            raise UserError(f"--resume: {out / CONFIG} not found (not a run folder)")
+        config = yaml.safe_load((out / CONFIG).read_text())
+        hp = config["hyperparams"]
+        for flag, given, stored in (
+            ("--n-envs", args.n_envs, hp["n_envs"]),
+            ("--env-kwargs", args.env_kwargs, config["env_kwargs"]),
+            ("--seed", args.seed, config["seed"]),
+            ("--env", args.env, config["env_id"]),
+            ("--algo", args.algo, config.get("algo", "ppo")),
+        ):
+            if given is not None and given != stored:
+                raise UserError(f"{flag}: a resumed run keeps its {stored!r} (got {given!r}); start a new run instead")
+        model, stats = out / MODEL, out / STATS
+        if not model.is_file():
+            newest = newest_checkpoint(out)
+            if newest is None:
+                raise UserError(f"--resume: {out} holds no {MODEL} and no checkpoint with its statistics")
+            model, stats = newest
+            notes.append(f"{out / MODEL} not found (the run was stopped without saving): resuming from {model}")
+        if hp.get("normalize", False) and not stats.is_file():
+            raise UserError(
+                f"--resume: {stats} not found; the model needs its normalisation statistics "
+                f"(a checkpoint in {out / CHECKPOINTS} has its own)"
+            )
+        source: tuple[Path | None, Path | None] = (model, stats if hp.get("normalize", False) else None)
+    else:
+        existing = holds_a_run(out)
+        if existing:
+            raise UserError(f"--out: {out} already holds a run ({', '.join(existing)}); pass --resume or another --out")
+        env_id = ENV_ID if args.env is None else args.env
+        algo = "ppo" if args.algo is None else args.algo
+        hp = load_hyperparams(args.hyperparams or HYPERPARAMS / f"{algo}.yml", env_id)
+        if args.n_envs is not None:
+            hp["n_envs"] = args.n_envs
+        env_kwargs = {} if args.env_kwargs is None else args.env_kwargs
+        check_env_kwargs(env_kwargs, env_id=env_id)
+        config = {"algo": algo, "env_id": env_id, "seed": 0 if args.seed is None else args.seed}
+        config["env_kwargs"] = env_kwargs
+        config["hyperparams"] = hp
+        config["run"] = {}
+        source = (None, None)
+    if args.total_timesteps is not None:
+        hp["n_timesteps"] = args.total_timesteps
+    rollout = int(hp.get("n_steps", 1)) * int(hp["n_envs"])
+    total = int(hp["n_timesteps"])
+    if total % rollout:
+        total = -(-total // rollout) * rollout
+        notes.append(f"n_timesteps rounded up to {total:,} (whole rollouts of n_steps x n_envs = {rollout:,})")
+        hp["n_timesteps"] = total
+    run = dict(config.get("run") or {})
+    for name in RUN_SETTINGS:
+        given = getattr(args, name)
+        if given is not None:
+            run[name] = given
+    run.setdefault("eval_freq", min(100_000, max(rollout, total // 10)))
+    run.setdefault("checkpoint_freq", min(200_000, max(rollout, total // 5)))
+    run.setdefault("eval_episodes", 8)
+    for name, what in (("eval_freq", "no evaluation"), ("checkpoint_freq", "no checkpoint")):
+        if run[name] > total:
+            notes.append(f"warning: {name} {run[name]:,} > n_timesteps {total:,}: {what} will be written")
+    config["run"] = run
+    return config, source[0], source[1], notes
+
+
+def numba_layer() -> str:
+    """numba's threading layer, or "no parallel launch" when none ran (then none was chosen)."""
+    import numba
+
+    try:
+        return str(numba.threading_layer())
+    except ValueError:
+        return "no parallel launch"
+
+
+class _Terminated(KeyboardInterrupt):
+    """SIGTERM, handled like Ctrl-C."""
+
+
+def _on_sigterm(signum: int, frame: FrameType | None) -> None:
+    raise _Terminated
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = parse_args(argv)
+    try:
+        config, source, source_stats, notes = plan(args)
+    except UserError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    for note in notes:
+        print(note, file=sys.stderr)
+
+    import torch
+    from feedback import EpisodeMetrics, PrintEvaluation, learning_curve, summary
+    from stable_baselines3.common.callbacks import BaseCallback, CallbackList, CheckpointCallback, EvalCallback
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    from orbit_gym.sb3 import make_sb3_vec_env
+
+    class SaveBestStats(BaseCallback):
+        """With each new best model, the statistics of that moment (best_vecnormalize.pkl)."""
+
+        def _on_step(self) -> bool:
+            stats = self.model.get_vec_normalize_env()
+            if stats is not None:
+                stats.save(str(out / BEST_STATS))
+            return True
+
+    torch.set_num_threads(args.torch_threads)
+    out: Path = args.out
+    hp, run, env_kwargs, seed = config["hyperparams"], config["run"], config["env_kwargs"], int(config["seed"])
+    algo = str(config.get("algo", "ppo"))
+    algo_cls = algo_class(algo)
+    n_envs = int(hp["n_envs"])
+    env_id = config["env_id"]
+    train_env = make_sb3_vec_env(env_id, n_envs, seed=seed, **env_kwargs)
+    eval_env = make_sb3_vec_env(env_id, min(run["eval_episodes"], 8), seed=seed + 10_000, **env_kwargs)
+    if hp.get("normalize", False):
+        if source_stats is not None:
+            train_env = VecNormalize.load(str(source_stats), train_env)
+        else:
+            train_env = VecNormalize(train_env, gamma=float(hp["gamma"]))
+        eval_env = VecNormalize(eval_env, training=False, norm_reward=False)
+
+    out.mkdir(parents=True, exist_ok=True)
+    (out / CONFIG).write_text(yaml.safe_dump(config, sort_keys=False))
+    if source is not None:
+        model = algo_cls.load(str(source), env=train_env, device="cpu", tensorboard_log=str(out / "tb"))
+    else:
+        model = algo_cls(
+            hp.get("policy", "MlpPolicy"),
+            train_env,
+            seed=seed,
+            device="cpu",
+            tensorboard_log=str(out / "tb"),
+            verbose=0,
+            **{k: hp[k] for k in ALGO_KEYS[algo] if k in hp},
+        )
+    with open(out / "command.txt", "a") as f:
+        f.write(shlex.join([sys.executable, *sys.argv]) + "\n")
+
+    metrics = EpisodeMetrics()
+    callbacks = CallbackList(
+        [
+            metrics,
+            EvalCallback(
+                eval_env,
+                n_eval_episodes=run["eval_episodes"],
+                eval_freq=max(1, run["eval_freq"] // n_envs),
+                best_model_save_path=str(out),
+                log_path=str(out),
+                deterministic=True,
+                verbose=0,
+                callback_on_new_best=SaveBestStats(),
+                callback_after_eval=PrintEvaluation(metrics),
+            ),
+            CheckpointCallback(
+                save_freq=max(1, run["checkpoint_freq"] // n_envs),
+                save_path=str(out / CHECKPOINTS),
+                name_prefix=algo,
+                save_vecnormalize=True,
+            ),
+        ]
+    )
+    remaining = int(hp["n_timesteps"]) - model.num_timesteps
+    previous = signal.signal(signal.SIGTERM, _on_sigterm)
+    try:
+        if remaining > 0:
+            model.learn(
+                remaining,
+                callback=callbacks,
+                progress_bar=not args.no_progress_bar,
+                reset_num_timesteps=source is None,
+                tb_log_name=algo,
+            )
+        status = 0
+    except KeyboardInterrupt as stop:
+        why = "terminated (SIGTERM)" if isinstance(stop, _Terminated) else "interrupted"
+        print(f"\n{why} at {model.num_timesteps} timesteps; saving to {out} (continue with --resume)")
+        status = 143 if isinstance(stop, _Terminated) else 130
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+    model.save(str(out / MODEL))
+    if isinstance(train_env, VecNormalize):
+        train_env.save(str(out / STATS))
+    print(f"saved {out / MODEL} after {model.num_timesteps} timesteps")
+    print(summary(metrics, model.num_timesteps, out))
+    print(f"threads: torch {torch.get_num_threads()}, numba {numba_layer()} (the package's choice holds)")
+    curve = learning_curve(out)
+    if curve is not None:
+        print(f"learning curve: {curve}; TensorBoard: tensorboard --logdir {out / 'tb'}")
+    return status
+
+
+if __name__ == "__main__":
+    sys.exit(main())

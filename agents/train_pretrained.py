@@ -1,0 +1,115 @@
+"""Retrain the shipped policies: every (task, algorithm, seed) with its default hyperparameters.
+
+    python agents/train_pretrained.py [--jobs 2] [--env ID ...] [--algo NAME ...] [--seeds 0 1 2]
+
+Each run is `agents/train.py --algo A --env ID --seed S --out runs/pretrained/ID/A/seedS` (the full run
+folder, with checkpoints and TensorBoard logs); when it finishes, what a policy needs and what reproduces it
+(config.yml, model.zip, vecnormalize.pkl, evaluations.npz, learning_curve.png, command.txt, train.log) is
+copied to agents/pretrained/ID/A/seedS/, replacing an earlier copy. `--jobs` runs that many trainings at
+once (each uses one core: the default 2 fills this machine). Runs already complete in --runs are not
+repeated. agents/benchmark.py then evaluates what is shipped. `--report` prints, from the shipped
+train.log files, the wall time and throughput of every run (a table for the README) and trains nothing.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import subprocess
+import sys
+import time
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+from typing import Any
+
+from runs import ALGOS, CONFIG, MODEL, STATS, Parser, positive
+
+from orbit_gym import ENV_IDS
+
+HERE = Path(__file__).resolve().parent
+SHIPPED = HERE / "pretrained"
+KEEP = (CONFIG, MODEL, STATS, "evaluations.npz", "learning_curve.png", "command.txt", "train.log")
+"""the files of a run folder that are shipped"""
+
+
+def parse_args(argv: list[str] | None) -> Any:
+    p = Parser(__doc__)
+    p.add_argument("--env", action="append", choices=ENV_IDS, help="task ids (default: all)")
+    p.add_argument("--algo", action="append", choices=ALGOS, help="algorithms (default: all)")
+    p.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
+    p.add_argument("--jobs", type=positive, default=2)
+    p.add_argument("--runs", type=Path, default=Path("runs/pretrained"), help="where the full run folders go")
+    p.add_argument("--shipped", type=Path, default=SHIPPED, help="where the slim copies go")
+    p.add_argument("--report", action="store_true", help="print the shipped runs' wall time and fps; train nothing")
+    return p.parse_args(argv)
+
+
+_SUMMARY = re.compile(r"summary: (?P<steps>[\d,]+) steps in (?P<wall>\d+) s \((?P<fps>[\d,]+) fps\)")
+
+
+def report(shipped: Path) -> str:
+    """Markdown: per (task, algorithm) the budget, wall time and fps of each shipped seed (from train.log)."""
+    lines = ["| task | algorithm | steps | wall time per seed [min] | fps per seed |", "|---|---|---|---|---|"]
+    for env_id in ENV_IDS:
+        for algo in ALGOS:
+            found = []
+            for log in sorted((shipped / env_id / algo).glob("seed*/train.log")):
+                m = _SUMMARY.search(log.read_text())
+                if m:
+                    found.append((int(m["steps"].replace(",", "")), int(m["wall"]), int(m["fps"].replace(",", ""))))
+            if found:
+                walls = ", ".join(f"{w / 60:.1f}" for _, w, _ in found)
+                fps = ", ".join(f"{f:,}" for _, _, f in found)
+                lines.append(f"| {env_id} | {algo} | {found[0][0]:,} | {walls} | {fps} |")
+    return "\n".join(lines)
+
+
+def train_one(env_id: str, algo: str, seed: int, runs: Path, shipped: Path) -> str:
+    """Train one run (unless complete) and ship its slim copy; a line saying what happened."""
+    out = runs / env_id / algo / f"seed{seed}"
+    started = time.time()
+    if not (out / MODEL).is_file():
+        if out.exists():
+            shutil.rmtree(out)  # an interrupted run: start it afresh, so the run is the default command's
+        out.mkdir(parents=True)
+        cmd = [sys.executable, str(HERE / "train.py"), "--algo", algo, "--env", env_id, "--seed", str(seed)]
+        cmd += ["--out", str(out), "--no-progress-bar"]
+        env = {**os.environ, "NUMBA_NUM_THREADS": "1"}
+        with open(out.parent / f"seed{seed}.log", "w") as log:
+            done = subprocess.run(cmd, stdout=log, stderr=subprocess.STDOUT, env=env, check=False)
+        shutil.move(out.parent / f"seed{seed}.log", out / "train.log")
+        if done.returncode != 0:
+            return f"{env_id} {algo} seed {seed}: FAILED (exit {done.returncode}), see {out / 'train.log'}"
+    target = shipped / env_id / algo / f"seed{seed}"
+    staging = target.with_name(target.name + ".new")
+    shutil.rmtree(staging, ignore_errors=True)
+    staging.mkdir(parents=True)
+    for name in KEEP:
+        if (out / name).is_file():
+            shutil.copy2(out / name, staging / name)
+    shutil.rmtree(target, ignore_errors=True)
+    staging.rename(target)
+    return f"{env_id} {algo} seed {seed}: shipped to {target} ({time.time() - started:.0f} s)"
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = parse_args(argv)
+    if args.report:
+        print(report(args.shipped))
+        return 0
+    jobs = [
+        (env_id, algo, seed) for algo in (args.algo or ALGOS) for env_id in (args.env or ENV_IDS) for seed in args.seeds
+    ]
+    with ThreadPoolExecutor(max_workers=args.jobs) as pool:
+        futures = [pool.submit(train_one, *job, args.runs, args.shipped) for job in jobs]
+        failed = 0
+        for f in futures:
+            line = f.result()
+            failed += "FAILED" in line
+            print(line, flush=True)
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,54 @@
+"""The shipped policies (agents/pretrained/<env id>/<algo>/seed<k>/) are what the README publishes."""
+
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from orbit_gym import ENV_IDS
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "agents"))
+from evaluate import load_policy, run_episodes
+from runs import ALGOS
+
+pytest.importorskip("stable_baselines3")
+ROOT = Path(__file__).resolve().parents[2]
+
+PRETRAINED = ROOT / "agents" / "pretrained"
+PUBLISHED = PRETRAINED / "benchmark" / "results.json"
+RUNS = sorted(PRETRAINED.glob("*/*/seed*"))
+EPISODES = 10  # the first ten of the published held-out episodes
+
+
+def test_every_task_and_algorithm_ships_three_training_seeds() -> None:
+    for env_id in ENV_IDS:
+        for algo in ALGOS:
+            seeds = sorted(p.name for p in (PRETRAINED / env_id / algo).glob("seed*"))
+            assert seeds == ["seed0", "seed1", "seed2"], (env_id, algo)
+            for seed in seeds:
+                for name in ("model.zip", "vecnormalize.pkl", "config.yml", "command.txt", "evaluations.npz"):
+                    assert (PRETRAINED / env_id / algo / seed / name).is_file(), (env_id, algo, seed, name)
+
+
+def test_the_readme_publishes_the_benchmark_table() -> None:
+    table = (PRETRAINED / "benchmark" / "results.md").read_text()
+    readme = (ROOT / "README.md").read_text()
+    for section in table.split("### ")[1:]:
+        assert section.strip() in readme, section.splitlines()[0]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("run", RUNS, ids=[f"{r.parts[-3]}-{r.parts[-2]}-{r.name}" for r in RUNS])
+def test_a_shipped_policy_flies_its_published_episodes(run: Path) -> None:
+    """The same returns as the published benchmark, episode by episode (bit for bit on one machine; torch's
+    arithmetic differs across CPUs, hence the tolerance)."""
+    env_id, algo = run.parts[-3], run.parts[-2]
+    published = json.loads(PUBLISHED.read_text())
+    row = published["tasks"][env_id]["policies"][algo]
+    k = row["runs"].index(f"{algo}-{run.name}")
+    policy = load_policy(str(run), EPISODES, None, [])
+    returns = run_episodes(policy, EPISODES, published["seed"], {}, env_id)["episodes"]["return"]
+    expected = np.array(row["returns"][k][:EPISODES])
+    assert np.allclose(returns, expected, rtol=0.02, atol=2.0), (returns, expected)
