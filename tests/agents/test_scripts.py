@@ -396,3 +396,13 @@ def test_benchmark_refuses_bad_input(tmp_path: Path) -> None:
         assert done.returncode == 2 and message in done.stderr, done.stderr
         assert len(done.stderr.strip().splitlines()) == 1
     assert not (tmp_path / "b").exists()
+
+
+def test_train_pretrained_reports_the_shipped_runs() -> None:
+    done = _run([sys.executable, str(ROOT / "agents" / "train_pretrained.py"), "--report"])
+    assert done.returncode == 0, done.stderr
+    rows = [line for line in done.stdout.splitlines() if line.startswith("| ") and "steps" not in line]
+    assert len(rows) == 9  # every (task, algorithm), each with its three seeds' wall time and fps
+    for row in rows:
+        walls = [float(w) for w in row.split("|")[4].split(",")]
+        assert len(walls) == 3 and max(walls) <= 30.0  # the bar: every default run within 30 min here
