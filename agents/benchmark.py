@@ -68,9 +68,9 @@ def policies_for(env_id: str, pretrained: Path, n: int, notes: list[str]) -> dic
         name: [Policy(name, cls())] for name, cls in CONTROLLERS.items() if env_id in cls.tasks
     }
     for algo in ALGOS:
-        runs = sorted((pretrained / env_id / algo).glob("seed*"))
-        loaded = [load_policy(str(run), n, None, notes) for run in runs if (run / MODEL).is_file()]
-        for policy, run in zip(loaded, runs, strict=False):
+        runs = [run for run in sorted((pretrained / env_id / algo).glob("seed*")) if (run / MODEL).is_file()]
+        loaded = [load_policy(str(run), n, None, notes) for run in runs]
+        for policy, run in zip(loaded, runs, strict=True):
             if policy.env_id != env_id:
                 raise UserError(f"--pretrained: {run} was trained on {policy.env_id}, not {env_id}")
         if loaded:

@@ -76,7 +76,10 @@ class MPC(Controller):
     iterations: int = 60
     """FISTA iterations per decision [-]"""
 
-    state_size = FILTER_COLUMNS  # + the plan (horizon entries), see _columns
+    @property
+    def state_size(self) -> int:
+        """the filter's columns (`estimation`), then the last plan (horizon entries)"""
+        return FILTER_COLUMNS + self.horizon
 
     # -- the model: outputs y = y_free + G u -------------------------------------------------------------
     sma_entry = band.O_SMA
@@ -138,7 +141,7 @@ class MPC(Controller):
 
     def act(self, obs: NDArray[np.float32], state: Any, episode_start: Any) -> tuple[NDArray[Any], Any]:
         sma = obs[:, self.sma_entry]
-        fresh = filter_start(sma, self.sigma, FILTER_COLUMNS + self.horizon)
+        fresh = filter_start(sma, self.sigma, self.state_size)
         s, resumed = resume_state(state, episode_start, fresh)
         if resumed:
             filter_update(s, sma, obs[:, self.thrust_entry], self.band_per_step, self.sigma, self.rate_noise)
