@@ -13,7 +13,9 @@ best_model.zip, a checkpoint
 (checkpoints/<algo>_<n>_steps.zip) or an rl_zoo3 run's model. Each model runs
 with its own normalisation statistics, frozen (agents/runs.py pairs them:
 vecnormalize.pkl, best_vecnormalize.pkl, the checkpoint's own file), or
-with the file named after `::` (`--policy MODEL.zip::STATS.pkl`).
+with the file named after `::` (`--policy MODEL.zip::STATS.pkl`). An RLlib
+run folder (agents/train_rllib.py's: its checkpoint/) or an RLlib checkpoint
+folder runs its module's deterministic action (needs the rllib extra).
 
 Each trained policy is evaluated in the env it was trained for (the env
 kwargs in its run's config.yml); the controllers in that env too when all
@@ -43,7 +45,10 @@ from typing import Any
 
 import numpy as np
 from runs import (
+    CHECKPOINTS,
+    CONFIG,
     MODEL,
+    RLLIB_CHECKPOINT,
     Parser,
     UserError,
     algo_class,
@@ -92,6 +97,8 @@ def load_policy(spec: str, n_envs: int, override: dict[str, Any] | None, notes: 
         return Policy(spec, CONTROLLERS[spec]())
     spec_model, _, spec_stats = spec.partition("::")  # MODEL.zip::STATS.pkl names the statistics explicitly
     path = Path(spec_model)
+    if rllib_checkpoint(path) is not None:
+        return load_rllib_policy(spec, path, override, notes)
     if path.is_dir():
         model_file = path / MODEL
     elif path.suffix == ".zip" or path.exists():
@@ -135,6 +142,49 @@ def load_policy(spec: str, n_envs: int, override: dict[str, Any] | None, notes: 
     if re.fullmatch(r"seed\d+", name):  # the shipped layout, <env id>/<algo>/seed<k>/: say which algorithm
         name = f"{algo}-{name}"
     return Policy(name, model, normalizer, env_kwargs, env_id)
+
+
+def rllib_checkpoint(path: Path) -> Path | None:
+    """The RLlib checkpoint of `path` (an RLlib run folder: its checkpoint/; or a checkpoint folder), or None."""
+    if (path / "rllib_checkpoint.json").is_file():
+        return path
+    config = run_config(path / CONFIG) if (path / CONFIG).is_file() else None
+    if config is not None and config.get("framework") == "rllib":
+        return path / RLLIB_CHECKPOINT
+    return None
+
+
+def load_rllib_policy(spec: str, path: Path, override: dict[str, Any] | None, notes: list[str]) -> Policy:
+    """An RLlib run or checkpoint (train_rllib.py's) as a frozen policy, in the env its run was trained for."""
+    checkpoint = rllib_checkpoint(path)
+    assert checkpoint is not None
+    try:
+        from orbit_gym.rllib import RLlibPolicy
+    except ImportError:
+        raise UserError(f'--policy {spec!r}: an RLlib checkpoint needs Ray RLlib: pip install -e ".[rllib]"') from None
+    if not (checkpoint / "rllib_checkpoint.json").is_file():
+        raise UserError(f"--policy {spec!r}: {checkpoint} is not a finished RLlib checkpoint")
+    config = run_config(checkpoint)
+    if config is None:
+        notes.append(f"{spec}: no config.yml beside it; assuming it was trained in the default env")
+    trained = {} if config is None else dict(config["env_kwargs"])
+    env_id = "OrbitKeep-v0" if config is None else str(config["env_id"])
+    env_kwargs = trained if override is None else override
+    if override is not None and override != trained:
+        notes.append(f"{spec}: trained with env kwargs {trained}, evaluated with {override} (--env-kwargs)")
+    try:
+        predictor = RLlibPolicy.load(checkpoint)
+    except Exception as exc:  # a damaged or foreign checkpoint: all mean the same to the user
+        raise UserError(f"--policy {spec!r}: cannot load RLlib checkpoint {checkpoint}: {exc}") from None
+    if checkpoint != path:  # a run folder
+        name = path.name
+    elif checkpoint.parent.name == CHECKPOINTS:  # run/checkpoints/iter_<n>
+        name = f"{checkpoint.parent.parent.name}-{checkpoint.name}"
+    else:  # run/checkpoint, or a checkpoint folder anywhere
+        name = checkpoint.parent.name if checkpoint.name == RLLIB_CHECKPOINT else checkpoint.name
+    if re.fullmatch(r"seed\d+", name):
+        name = f"rllib_{'ppo' if config is None else config['algo']}-{name}"
+    return Policy(name, predictor, None, env_kwargs, env_id)
 
 
 def choose_env(given: str | None, policies: list[Policy]) -> str:

@@ -7,6 +7,11 @@ evaluation so far, with the statistics of that moment), evaluations.npz,
 checkpoints/<algo>_<n>_steps.zip + checkpoints/<algo>_vecnormalize_<n>_steps.pkl,
 command.txt and tb/. Every model file has exactly one statistics file
 (`stats_for`), so no model is ever paired with another moment's statistics.
+
+An RLlib run (train_rllib.py) holds config.yml (with `framework: rllib`),
+checkpoint/ (the newest Algorithm checkpoint), checkpoints/iter_<n>/,
+progress.jsonl, command.txt and tb/; its observations are not normalised, so
+it has no statistics file.
 """
 
 from __future__ import annotations
@@ -16,6 +21,7 @@ import json
 import re
 import sys
 from pathlib import Path
+from types import FrameType
 from typing import Any, NoReturn
 
 import yaml
@@ -26,9 +32,13 @@ STATS = "vecnormalize.pkl"
 BEST = "best_model.zip"
 BEST_STATS = "best_vecnormalize.pkl"
 CHECKPOINTS = "checkpoints"
+RLLIB_CHECKPOINT = "checkpoint"
+"""an RLlib run's newest checkpoint (Algorithm.save_to_path's folder); its earlier ones are checkpoints/iter_<n>"""
+PROGRESS = "progress.jsonl"
+"""an RLlib run's results, one JSON line per training iteration"""
 ALGOS = ("ppo", "recurrent_ppo", "sac")
 """the algorithms train.py trains (the checkpoint prefix is the name)"""
-RUN_FILES = (CONFIG, MODEL, STATS, BEST, BEST_STATS, "evaluations.npz", "command.txt")
+RUN_FILES = (CONFIG, MODEL, STATS, BEST, BEST_STATS, "evaluations.npz", "command.txt", RLLIB_CHECKPOINT, PROGRESS)
 _CHECKPOINT = re.compile(r"(?P<prefix>.+)_(?P<steps>\d+)_steps\.zip")
 
 
@@ -51,15 +61,24 @@ class Parser(argparse.ArgumentParser):
         raise SystemExit(2)
 
 
-def positive(text: str) -> int:
-    """argparse type of a count that must be >= 1."""
+def _count(text: str, low: int) -> int:
     try:
         value = int(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"must be an integer >= 1 (got {text!r})") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"must be an integer >= 1 (got {value})")
+        raise argparse.ArgumentTypeError(f"must be an integer >= {low} (got {text!r})") from None
+    if value < low:
+        raise argparse.ArgumentTypeError(f"must be an integer >= {low} (got {value})")
     return value
+
+
+def positive(text: str) -> int:
+    """argparse type of a count that must be >= 1."""
+    return _count(text, 1)
+
+
+def non_negative(text: str) -> int:
+    """argparse type of a count that may be 0."""
+    return _count(text, 0)
 
 
 def env_kwargs_arg(text: str) -> dict[str, Any]:
@@ -161,6 +180,50 @@ def algo_class(algo: str) -> Any:
     raise UserError(f"algo: {algo!r} is not one of {', '.join(ALGOS)}")
 
 
+def stored_run(out: Path, resume: bool) -> dict[str, Any] | None:
+    """The checks of --out every training script makes: a folder or nothing; with `resume` its config.yml
+    (returned), else no run in it yet (None). UserError otherwise."""
+    if out.exists() and not out.is_dir():
+        raise UserError(f"--out: {out} is a file, not a run folder")
+    if not resume:
+        existing = holds_a_run(out)
+        if existing:
+            raise UserError(f"--out: {out} already holds a run ({', '.join(existing)}); pass --resume or another --out")
+        return None
+    if not (out / CONFIG).is_file():
+        raise UserError(f"--resume: {out / CONFIG} not found (not a run folder)")
+    try:
+        config = yaml.safe_load((out / CONFIG).read_text())
+    except yaml.YAMLError as exc:
+        raise UserError(f"--resume: {out / CONFIG} is not a readable config ({exc})") from None
+    if not isinstance(config, dict):
+        raise UserError(f"--resume: {out / CONFIG} is not a run's config")
+    return config
+
+
+def check_kept(kept: list[tuple[str, Any, Any]]) -> None:
+    """UserError for the first (flag, given, stored) whose flag was given another value than the resumed run's."""
+    for flag, given, stored in kept:
+        if given is not None and given != stored:
+            raise UserError(f"{flag}: a resumed run keeps its {stored!r} (got {given!r}); start a new run instead")
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, handled like Ctrl-C (a training script saves and exits 143)."""
+
+
+def on_sigterm(signum: int, frame: FrameType | None) -> None:
+    """The training scripts' SIGTERM handler: raise `Terminated` where the script is."""
+    raise Terminated
+
+
+def stopped(stop: KeyboardInterrupt, at: str, out: Path) -> int:
+    """Say why a training run stops early (Ctrl-C or SIGTERM) and where; its exit status (130 or 143)."""
+    why = "terminated (SIGTERM)" if isinstance(stop, Terminated) else "interrupted"
+    print(f"\n{why} at {at}; saving to {out} (continue with --resume)")
+    return 143 if isinstance(stop, Terminated) else 130
+
+
 def holds_a_run(folder: Path) -> list[str]:
     """The run files already in `folder` (a fresh run must not mix with them)."""
     names = [n for n in RUN_FILES if (folder / n).exists()]
@@ -176,17 +239,25 @@ __all__ = [
     "CHECKPOINTS",
     "CONFIG",
     "MODEL",
+    "PROGRESS",
+    "RLLIB_CHECKPOINT",
     "STATS",
     "HelpFormatter",
     "Parser",
+    "Terminated",
     "UserError",
     "algo_class",
     "check_env_kwargs",
+    "check_kept",
     "checkpoint_stats",
     "env_kwargs_arg",
     "holds_a_run",
     "newest_checkpoint",
+    "non_negative",
+    "on_sigterm",
     "positive",
     "run_config",
     "stats_for",
+    "stopped",
+    "stored_run",
 ]

@@ -31,7 +31,6 @@ import shlex
 import signal
 import sys
 from pathlib import Path
-from types import FrameType
 from typing import Any
 
 import yaml
@@ -46,10 +45,13 @@ from runs import (
     UserError,
     algo_class,
     check_env_kwargs,
+    check_kept,
     env_kwargs_arg,
-    holds_a_run,
     newest_checkpoint,
+    on_sigterm,
     positive,
+    stopped,
+    stored_run,
 )
 
 from orbit_gym import ENV_IDS
@@ -133,22 +135,19 @@ def plan(args: Any) -> tuple[dict[str, Any], Path | None, Path | None, list[str]
     """(config, model to resume or None, its statistics or None, notes). Checks every input; writes nothing."""
     out: Path = args.out
     notes: list[str] = []
-    if out.exists() and not out.is_dir():
-        raise UserError(f"--out: {out} is a file, not a run folder")
-    if args.resume:
-        if not (out / CONFIG).is_file():
-            raise UserError(f"--resume: {out / CONFIG} not found (not a run folder)")
-        config = yaml.safe_load((out / CONFIG).read_text())
+    stored = stored_run(out, args.resume)
+    if stored is not None:
+        config = stored
         hp = config["hyperparams"]
-        for flag, given, stored in (
-            ("--n-envs", args.n_envs, hp["n_envs"]),
-            ("--env-kwargs", args.env_kwargs, config["env_kwargs"]),
-            ("--seed", args.seed, config["seed"]),
-            ("--env", args.env, config["env_id"]),
-            ("--algo", args.algo, config.get("algo", "ppo")),
-        ):
-            if given is not None and given != stored:
-                raise UserError(f"{flag}: a resumed run keeps its {stored!r} (got {given!r}); start a new run instead")
+        check_kept(
+            [
+                ("--n-envs", args.n_envs, hp["n_envs"]),
+                ("--env-kwargs", args.env_kwargs, config["env_kwargs"]),
+                ("--seed", args.seed, config["seed"]),
+                ("--env", args.env, config["env_id"]),
+                ("--algo", args.algo, config.get("algo", "ppo")),
+            ]
+        )
         model, stats = out / MODEL, out / STATS
         if not model.is_file():
             newest = newest_checkpoint(out)
@@ -163,9 +162,6 @@ def plan(args: Any) -> tuple[dict[str, Any], Path | None, Path | None, list[str]
             )
         source: tuple[Path | None, Path | None] = (model, stats if hp.get("normalize", False) else None)
     else:
-        existing = holds_a_run(out)
-        if existing:
-            raise UserError(f"--out: {out} already holds a run ({', '.join(existing)}); pass --resume or another --out")
         env_id = ENV_ID if args.env is None else args.env
         algo = "ppo" if args.algo is None else args.algo
         hp = load_hyperparams(args.hyperparams or HYPERPARAMS / f"{algo}.yml", env_id)
@@ -209,14 +205,6 @@ def numba_layer() -> str:
         return str(numba.threading_layer())
     except ValueError:
         return "no parallel launch"
-
-
-class _Terminated(KeyboardInterrupt):
-    """SIGTERM, handled like Ctrl-C."""
-
-
-def _on_sigterm(signum: int, frame: FrameType | None) -> None:
-    raise _Terminated
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -302,7 +290,7 @@ def main(argv: list[str] | None = None) -> int:
         ]
     )
     remaining = int(hp["n_timesteps"]) - model.num_timesteps
-    previous = signal.signal(signal.SIGTERM, _on_sigterm)
+    previous = signal.signal(signal.SIGTERM, on_sigterm)
     try:
         if remaining > 0:
             model.learn(
@@ -314,9 +302,7 @@ def main(argv: list[str] | None = None) -> int:
             )
         status = 0
     except KeyboardInterrupt as stop:
-        why = "terminated (SIGTERM)" if isinstance(stop, _Terminated) else "interrupted"
-        print(f"\n{why} at {model.num_timesteps} timesteps; saving to {out} (continue with --resume)")
-        status = 143 if isinstance(stop, _Terminated) else 130
+        status = stopped(stop, f"{model.num_timesteps} timesteps", out)
     finally:
         signal.signal(signal.SIGTERM, previous)
     model.save(str(out / MODEL))

@@ -231,7 +231,8 @@ class TaskVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDArray[
         return tuple(r.draw(np.asarray(h)) for r, h in zip(self._renderers, self._histories, strict=True))
 
     def close_extras(self, **kwargs: Any) -> None:
-        for r in self._renderers:
+        # getattr: VectorEnv.__del__ closes an env whose __init__ raised before it had renderers
+        for r in getattr(self, "_renderers", ()):
             r.close()
         self._renderers = []
 

@@ -406,3 +406,22 @@ def test_train_pretrained_reports_the_shipped_runs() -> None:
     for row in rows:
         walls = [float(w) for w in row.split("|")[4].split(",")]
         assert len(walls) == 3 and max(walls) <= 30.0  # the bar: every default run within 30 min here
+
+
+def _has_ray() -> bool:
+    import importlib.util
+
+    return importlib.util.find_spec("ray") is not None
+
+
+@pytest.mark.skipif(_has_ray(), reason="the message of an install without the rllib extra")
+def test_rllib_paths_without_ray_say_what_to_install(tmp_path: Path) -> None:
+    done = _run([sys.executable, str(ROOT / "agents" / "train_rllib.py"), "--out", str(tmp_path / "r")])
+    assert done.returncode == 2 and 'needs Ray RLlib: pip install -e ".[rllib]"' in done.stderr, done.stderr
+    assert not (tmp_path / "r").exists()
+    run = tmp_path / "rllib_run"
+    (run / "checkpoint").mkdir(parents=True)
+    (run / "checkpoint" / "rllib_checkpoint.json").write_text("{}")
+    (run / "config.yml").write_text("framework: rllib\nalgo: ppo\nenv_id: OrbitKeep-v0\nenv_kwargs: {}\n")
+    done = _run([*EVALUATE, "--policy", str(run), "--out", str(tmp_path / "ev")])
+    assert done.returncode == 2 and "an RLlib checkpoint needs Ray RLlib" in done.stderr, done.stderr

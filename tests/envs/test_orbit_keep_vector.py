@@ -191,3 +191,19 @@ def test_bad_vector_arguments_fail() -> None:
         OrbitKeepVectorEnv(2, max_episode_steps=0)
     with pytest.raises(ValueError, match=r"band_m: must be in \[1, 100000\] m"):
         gym.make_vec("OrbitKeep-v0", num_envs=2, band_m=-1.0)
+
+
+def test_a_refused_construction_leaves_nothing_to_fail_on_collection(monkeypatch: pytest.MonkeyPatch) -> None:
+    """gymnasium 1.2's VectorEnv.__del__ closes even an env whose __init__ raised: that close must not fail
+    (it did, as an 'exception ignored in __del__' for every env an RLlib runner was refused)."""
+    import gc
+    import sys
+
+    raised: list[object] = []
+    monkeypatch.setattr(sys, "unraisablehook", raised.append)
+    for kwargs in ({"band_m": -1.0}, {"autoreset_mode": "disabled"}, {"max_episode_steps": 0}):
+        with pytest.raises(ValueError) as info:
+            OrbitKeepVectorEnv(2, **kwargs)
+        del info  # its traceback holds the half-built env
+        gc.collect()
+    assert raised == []
