@@ -212,16 +212,23 @@ class Terminated(KeyboardInterrupt):
     """SIGTERM, handled like Ctrl-C (a training script saves and exits 143)."""
 
 
+_SIGTERMS: list[int] = []
+"""signals `on_sigterm` received: a library that catches the exception may re-raise a plain KeyboardInterrupt
+(Ray's blocking calls do), so `stopped` asks this too"""
+
+
 def on_sigterm(signum: int, frame: FrameType | None) -> None:
     """The training scripts' SIGTERM handler: raise `Terminated` where the script is."""
+    _SIGTERMS.append(signum)
     raise Terminated
 
 
 def stopped(stop: KeyboardInterrupt, at: str, out: Path) -> int:
     """Say why a training run stops early (Ctrl-C or SIGTERM) and where; its exit status (130 or 143)."""
-    why = "terminated (SIGTERM)" if isinstance(stop, Terminated) else "interrupted"
+    terminated = isinstance(stop, Terminated) or bool(_SIGTERMS)
+    why = "terminated (SIGTERM)" if terminated else "interrupted"
     print(f"\n{why} at {at}; saving to {out} (continue with --resume)")
-    return 143 if isinstance(stop, Terminated) else 130
+    return 143 if terminated else 130
 
 
 def holds_a_run(folder: Path) -> list[str]:

@@ -70,6 +70,9 @@ HYPERPARAMS = Path(__file__).resolve().parent / "hyperparams"
 """one file per algorithm: rllib_<algo>.yml"""
 SECTIONS = ("training", "model", "reporting")
 """the parts of a hyperparameter entry (AlgorithmConfig.training / DefaultModelConfig / .reporting)"""
+SETTINGS = ("iterations", "initial_log_std")
+"""the entry's own settings: the budget, and PPO's initial log standard deviation of its Gaussian (SB3's
+log_std_init; RLlib's default module starts near 0, a std of 1)"""
 RUN_SETTINGS = ("num_env_runners", "num_envs_per_runner", "vectorize", "checkpoint_every")
 """stored in config.yml["run"]"""
 
@@ -83,9 +86,10 @@ def load_hyperparams(path: Path, env_id: str) -> dict[str, Any]:
     if not isinstance(table, dict) or not isinstance(table.get(env_id), dict):
         raise UserError(f"--hyperparams: {path} has no entry for {env_id!r}")
     entry = dict(table[env_id])
-    unknown = set(entry) - {"iterations", *SECTIONS}
+    unknown = set(entry) - {*SETTINGS, *SECTIONS}
     if unknown:
-        raise UserError(f"--hyperparams: {path}: unknown keys {sorted(unknown)} (valid: iterations, {SECTIONS})")
+        valid = ", ".join(SETTINGS + SECTIONS)
+        raise UserError(f"--hyperparams: {path}: unknown keys {sorted(unknown)} (valid: {valid})")
     return entry
 
 
@@ -110,7 +114,9 @@ def parse_args(argv: list[str] | None = None) -> Any:
     )
     p.add_argument("--checkpoint-every", type=positive, default=None, help="iterations between checkpoints "
                    "(default: a fifth of the run)")  # fmt: skip
-    p.add_argument("--address", default=None, help="an existing Ray cluster ('auto', host:port); default: local Ray")
+    p.add_argument(
+        "--address", default=None, help="a running Ray cluster ('auto', host:port); default: a new local Ray of its own"
+    )
     p.add_argument("--num-cpus", type=positive, default=None, help="CPUs of the local Ray (default: all)")
     p.add_argument("--ship-package", action="store_true", help="send orbit_gym to the workers in the runtime_env")
     p.add_argument("--torch-threads", type=positive, default=1, help="the learner's torch threads")
@@ -178,7 +184,33 @@ def newest_checkpoint(out: Path) -> Path | None:
     return max(done, key=lambda p: int(p.name.removeprefix("iter_")), default=None)
 
 
-def algorithm_config(config: dict[str, Any], address: str | None = None) -> Any:
+def checked_config(config: dict[str, Any]) -> Any:
+    """`algorithm_config`, validated by RLlib before Ray starts; UserError for a missing rllib extra or
+    hyperparameters RLlib refuses."""
+    try:
+        import ray  # noqa: F401
+    except ImportError:
+        raise UserError('train_rllib.py needs Ray RLlib: pip install -e ".[rllib]"') from None
+    if config["algo"] != "ppo" and "initial_log_std" in config["hyperparams"]:
+        raise UserError(f"--hyperparams: initial_log_std is a PPO setting (the {config['algo']} entry has it)")
+    import logging
+
+    # RLlib announces its new API stack on every validation; it is the only stack this script uses
+    logging.getLogger("ray.rllib.algorithms.algorithm_config").addFilter(
+        lambda record: "running PPO on the new API stack" not in record.getMessage()
+    )
+    try:
+        algo_config = algorithm_config(config)
+        algo_config.validate()
+    except (TypeError, ValueError) as exc:  # an unknown keyword, an inconsistent batch size, ...
+        why = " ".join(str(exc).split())  # one line
+        raise UserError(
+            f"--hyperparams: RLlib refuses the {config['algo']} entry of {config['env_id']}: {why}"
+        ) from None
+    return algo_config
+
+
+def algorithm_config(config: dict[str, Any]) -> Any:
     """The RLlib AlgorithmConfig of a run's config.yml (RLlib imported here)."""
     from ray.rllib.algorithms.ppo import PPOConfig
     from ray.rllib.algorithms.sac import SACConfig
@@ -203,6 +235,22 @@ def algorithm_config(config: dict[str, Any], address: str | None = None) -> Any:
     )
 
 
+def set_initial_log_std(algo: Any, value: float) -> None:
+    """PPO's Gaussian starts with log std `value` in every action dimension: the bias of the policy head's
+    log-std half (its weights start near zero, RLlib's normc init), on the learner and then the env runners."""
+    import torch
+    from ray.rllib.core import DEFAULT_MODULE_ID
+
+    def apply(learner: Any) -> None:
+        layer = learner.module[DEFAULT_MODULE_ID].pi.net.mlp[-1]
+        half = layer.out_features // 2  # [means, log stds]
+        with torch.no_grad():
+            layer.bias[half:] = value
+
+    algo.learner_group.foreach_learner(apply)
+    algo.env_runner_group.sync_weights(from_worker_or_learner_group=algo.learner_group, inference_only=True)
+
+
 def start_ray(address: str | None, num_cpus: int | None, ship_package: bool) -> None:
     """Join `address` or start a local Ray, with orbit_gym's worker settings in the job's runtime_env."""
     import ray
@@ -211,8 +259,8 @@ def start_ray(address: str | None, num_cpus: int | None, ship_package: bool) -> 
 
     os.environ.setdefault("RAY_DEDUP_LOGS", "0")
     common = {"runtime_env": runtime_env(ship_package), "logging_level": "WARNING", "log_to_driver": True}
-    if address is None:
-        ray.init(num_cpus=num_cpus or os.cpu_count(), include_dashboard=False, **common)
+    if address is None:  # "local": a fresh Ray of its own, never the last cluster `ray start` left running here
+        ray.init(address="local", num_cpus=num_cpus or os.cpu_count(), include_dashboard=False, **common)
     else:
         ray.init(address=address, **common)
     register_rllib_envs()
@@ -292,12 +340,9 @@ def main(argv: list[str] | None = None) -> int:
     args = parse_args(argv)
     try:
         config, source = plan(args)
-        import ray  # noqa: F401  (the rllib extra: say so before anything starts)
+        algo_config = checked_config(config)
     except UserError as exc:
         print(f"error: {exc}", file=sys.stderr)
-        return 2
-    except ImportError:
-        print('error: train_rllib.py needs Ray RLlib: pip install -e ".[rllib]"', file=sys.stderr)
         return 2
 
     import torch
@@ -307,7 +352,9 @@ def main(argv: list[str] | None = None) -> int:
     out: Path = args.out
     hp, run = config["hyperparams"], config["run"]
     start_ray(args.address, args.num_cpus, args.ship_package)
-    algo = algorithm_config(config).build_algo()
+    algo = algo_config.build_algo()
+    if source is None and "initial_log_std" in hp:
+        set_initial_log_std(algo, float(hp["initial_log_std"]))
     if source is not None:
         algo.restore_from_path(str(source.resolve()))
         print(f"resumed from {source} at iteration {algo.iteration}")

@@ -113,7 +113,7 @@ def main() -> None:
         args.rounds, args.steps = 2, 20
     steps = args.envs * args.steps
     # Three env runner actors live at once in part 2 (the idle one only waits): logical CPUs, not cores.
-    ray.init(num_cpus=4, include_dashboard=False, runtime_env=runtime_env(), logging_level="ERROR")
+    ray.init(address="local", num_cpus=4, include_dashboard=False, runtime_env=runtime_env(), logging_level="ERROR")
     register_rllib_envs()
     results: dict[str, Any] = {"cores": os.cpu_count(), "envs_per_runner": args.envs, "rounds": args.rounds}
     try:

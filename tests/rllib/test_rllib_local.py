@@ -65,7 +65,7 @@ def ppo_config(num_env_runners: int, callbacks: type[RLlibCallback] = OrbitMetri
 
 @pytest.fixture(scope="module")
 def local_ray() -> Iterator[None]:
-    ray.init(num_cpus=2, include_dashboard=False, runtime_env=runtime_env(), logging_level="ERROR")
+    ray.init(address="local", num_cpus=2, include_dashboard=False, runtime_env=runtime_env(), logging_level="ERROR")
     register_rllib_envs()
     yield
     ray.shutdown()
@@ -185,3 +185,32 @@ def test_native_and_sync_vectorisation_give_rllib_the_same_results(local_ray: No
         keys = ("episode_return_mean", "episode_len_mean", "num_episodes")
         reported[mode] = [(*(r[k] for k in keys), *(r["orbit"][k] for k in sorted(r["orbit"]))) for r in results]
     assert reported["vector_entry_point"] == reported["sync"]
+
+
+@pytest.mark.slow
+def test_initial_log_std_reaches_the_learner_and_the_env_runners(local_ray: None) -> None:
+    """train_rllib's initial_log_std (SB3's log_std_init) is the log std both the learner's module and the remote
+    env runner's module give at the start (the head's weights start near zero)."""
+    import sys
+    from pathlib import Path
+
+    import torch
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "agents"))
+    from train_rllib import set_initial_log_std
+
+    algo = ppo_config(num_env_runners=1).build_algo()
+    try:
+        set_initial_log_std(algo, -1.5)
+        obs = np.random.default_rng(0).uniform(-1, 1, (8, 10)).astype(np.float32)
+
+        def log_std(module: Any) -> np.ndarray:
+            with torch.no_grad():
+                return module.forward_inference({"obs": torch.from_numpy(obs)})["action_dist_inputs"][:, 3:].numpy()
+
+        learner = log_std(algo.get_module())
+        (runner,) = algo.env_runner_group.foreach_env_runner(lambda r: log_std(r.module), local_env_runner=False)
+        np.testing.assert_allclose(learner, -1.5, atol=0.2)
+        np.testing.assert_array_equal(learner, runner)
+    finally:
+        algo.stop()

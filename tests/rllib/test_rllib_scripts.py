@@ -31,9 +31,14 @@ def _run(args: list[str]) -> subprocess.CompletedProcess[str]:
         (["--iterations", "0"], "--iterations: must be an integer >= 1"),
         (["--env", "Nope-v0"], "--env: invalid choice"),
         (["--resume"], "--resume:"),
+        (["--hyperparams"], "--hyperparams: RLlib refuses the ppo entry of OrbitKeep-v0: `minibatch_size` (9000)"),
     ],
 )
 def test_bad_input_exits_2_and_writes_nothing(tmp_path: Path, flags: list[str], message: str) -> None:
+    if flags == ["--hyperparams"]:  # an entry RLlib refuses, found before Ray starts
+        bad = tmp_path / "bad.yml"
+        bad.write_text("OrbitKeep-v0:\n  iterations: 2\n  training:\n    minibatch_size: 9000\n")
+        flags = [*flags, str(bad)]
     out = tmp_path / "run"
     done = _run([*TRAIN, "--out", str(out), *flags])
     assert done.returncode == 2, done.stderr
