@@ -116,7 +116,7 @@ class OrbitKeepConfig:
     initial_offset_fraction: float = 0.5
     """initial sma error uniform in +-initial_offset_fraction * band_m [-]"""
     eccentricity_max: float = 5e-4
-    """initial eccentricity uniform in [0, eccentricity_max] [-]"""
+    """initial eccentricity [-], uniform in [0, eccentricity_max]"""
     randomize_phase: bool = True
     """draw the argument of latitude, RAAN and argument of perigee uniformly (else all 0)"""
 

@@ -4,6 +4,7 @@ The public API: constants, rv <-> elements, anomalies,
 frames, time (`gmst`), geodesy (`eci_to_ecef`, `geodetic`), the Sun and the
 Moon, the Earth's shadow, the space-weather history, atmospheres (layer
 tables and `NRLMSISTable`, NRLMSIS 2.1 at table cost),
+J2's secular rates (`j2_secular_rates`, `sun_synchronous_inclination`),
 `ForceModel` (J2..J6, drag, Sun, Moon, radiation pressure) and `propagate` (which raises
 `ReentryError` below its floor; `limits` holds where a fixed step stops
 describing the physics).
@@ -37,6 +38,7 @@ from .elements import (
     rv_to_coe,
     semi_major_axis,
     semi_minor_axis,
+    sma_from_period,
     specific_energy,
     vis_viva_speed,
 )
@@ -46,12 +48,14 @@ from .geodesy import ecef_to_eci, eci_to_ecef, geodetic
 from .kepler import kepler_propagate
 from .nrlmsis import NRLMSISTable
 from .propagator import DEFAULT_STEPS, ForceModel, ReentryError, propagate
+from .secular import CRITICAL_INCLINATION, TROPICAL_YEAR_S, j2_secular_rates, sun_synchronous_inclination
 from .shadow import shadow_fraction
 from .space_weather import space_weather
 from .time import gmst, seconds_since_j2000
 
 __all__ = [
     "AU",
+    "CRITICAL_INCLINATION",
     "DEFAULT_STEPS",
     "G0",
     "J2_EARTH",
@@ -60,6 +64,7 @@ __all__ = [
     "MU_SUN",
     "OMEGA_EARTH",
     "R_EARTH",
+    "TROPICAL_YEAR_S",
     "VALLADO_TABLE",
     "ZONALS_EGM96",
     "Atmosphere",
@@ -82,6 +87,7 @@ __all__ = [
     "geodetic",
     "gmst",
     "inclination_type",
+    "j2_secular_rates",
     "kepler_propagate",
     "local_orbital_matrix",
     "lvlh_matrix",
@@ -100,9 +106,11 @@ __all__ = [
     "semi_major_axis",
     "semi_minor_axis",
     "shadow_fraction",
+    "sma_from_period",
     "space_weather",
     "specific_energy",
     "sun_position",
+    "sun_synchronous_inclination",
     "true_to_eccentric",
     "true_to_mean",
     "vis_viva_speed",

@@ -203,6 +203,15 @@ def period(a: Any, mu: float = MU_EARTH) -> Any:
     return _out(np.where(closed, _TWO_PI * np.sqrt(safe**3 / mu), np.inf))
 
 
+def sma_from_period(period_s: Any, mu: float = MU_EARTH) -> Any:
+    """Semi-major axis (mu (T / 2 pi)^2)^(1/3) [m] of the orbit of period `period_s` [s] (Kepler's third law)."""
+    mu = _mu(mu)
+    t = np.asarray(period_s, dtype=np.float64)
+    if np.any(~np.isfinite(t)) or np.any(t <= 0.0):
+        raise ValueError(f"period_s: must be finite and > 0 s (got {period_s!r})")
+    return _out(np.cbrt(mu * (t / _TWO_PI) ** 2))
+
+
 def energy_from_sma(a: Any, mu: float = MU_EARTH) -> Any:
     """Specific energy -mu / (2a) [m^2/s^2]; 0 for a parabola (a = inf)."""
     mu = _mu(mu)
@@ -278,6 +287,7 @@ __all__ = [
     "rv_to_coe",
     "semi_major_axis",
     "semi_minor_axis",
+    "sma_from_period",
     "specific_energy",
     "vis_viva_speed",
 ]

@@ -182,7 +182,7 @@ class ForceModel:
         return bool(p[P_MU_SUN] != 0.0 or p[P_MU_MOON] != 0.0 or p[P_SRP] != 0.0 or p[P_ATM] != 0.0)
 
     def ephemeris(self, start: float, end: float) -> tuple[NDArray[np.float64], float, float]:
-        """(table, t0, dt): the time table every `EPHEMERIS_STEP` s covering t in [start, end] [s].
+        """(table, t0, dt): the time table every `EPHEMERIS_STEP` s covering the times [s] from start to end.
 
         Columns 0-5: Sun and Moon positions [m] (zero when no force needs
         them); with the NRLMSIS atmosphere, then its coefficient rows

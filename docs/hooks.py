@@ -1,0 +1,208 @@
+"""MkDocs hooks: the pages and figures the site builds from the code, so that every figure is made by code the
+build runs.
+
+- `examples/*.py` run (each asserts the numbers its page states; a failing
+  assertion fails the build) and become one page each: the script's
+  docstring, its figure, its table and its source.
+- Each registered task gets a page: its class docstring (the task's
+  documentation), an animated GIF of an episode drawn by the env's own
+  renderer, and its section of the published benchmark.
+- `<!-- readme: HEADING -->` in a page is replaced by that section of
+  README.md (one source for the text both show), its headings moved down to
+  fit and its images copied into the site.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import inspect
+import re
+import sys
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
+
+from mkdocs.structure.files import File, Files
+
+ROOT = Path(__file__).resolve().parents[1]
+EXAMPLES = ROOT / "examples"
+BENCHMARK = ROOT / "agents" / "pretrained" / "benchmark" / "results.md"
+TASKS = {  # env id -> (its class, the controller that flies its GIF)
+    "OrbitKeep-v0": ("orbit_gym.envs.orbit_keep:OrbitKeepEnv", "mpc"),
+    "OrbitKeepRealistic-v0": ("orbit_gym.envs.realistic:OrbitKeepRealisticEnv", "mpc"),
+    "SlotKeep-v0": ("orbit_gym.envs.slot_keep:SlotKeepEnv", "slot_mpc"),
+}
+GIF_FRAMES = 48
+_work = Path(tempfile.mkdtemp(prefix="orbit_gym_docs_"))
+
+
+def _add(files: Files, config: Any, uri: str, path: Path | None = None, content: str | None = None) -> None:
+    if path is not None:
+        files.append(File.generated(config, uri, abs_src_path=str(path)))
+    else:
+        files.append(File.generated(config, uri, content=content or ""))
+
+
+def _load(path: Path) -> Any:
+    spec = importlib.util.spec_from_file_location(f"orbit_gym_example_{path.stem}", path)
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def example_page(path: Path, out: Path) -> tuple[str, float]:
+    """Run example `path` into `out`; its page (markdown) and the seconds it took."""
+    module = _load(path)
+    started = time.perf_counter()
+    module.main(out)
+    seconds = time.perf_counter() - started
+    doc = inspect.getdoc(module) or path.stem
+    title, _, body = doc.partition("\n")
+    body = re.sub(r"\n\s*python examples/\S+\.py \[OUT_DIR\]\s*$", "", body.strip())
+    parts = [f"# {title.rstrip('.')}\n", body, ""]
+    figure = out / f"{path.stem}.png"
+    if figure.is_file():
+        parts.append(f"![{title}]({path.stem}.png)\n")
+    table = out / f"{path.stem}.md"
+    if table.is_file():
+        parts += [table.read_text(), ""]
+    parts.append(f"Run it: `python examples/{path.name} [OUT_DIR]` ({seconds:.1f} s in this build; it asserts every "
+                 "number above, so the page cannot drift from the code).\n")  # fmt: skip
+    parts += ['??? example "The script"', "", "    ```python"]
+    parts += [f"    {line}" if line else "" for line in path.read_text().splitlines()]
+    parts += ["    ```", ""]
+    return "\n".join(parts), seconds
+
+
+def task_gif(env_id: str, controller: str, path: Path) -> None:
+    """An animated GIF of one episode of `env_id` flown by `controller` (seed 1000), drawn by the env's renderer."""
+    import numpy as np
+    from PIL import Image
+
+    from orbit_gym.controllers import CONTROLLERS
+    from orbit_gym.envs import env_class
+
+    env = env_class(env_id)(render_mode="rgb_array")
+    obs, _ = env.reset(seed=1000)
+    law = CONTROLLERS[controller]()
+    state, start = None, np.ones(1, dtype=bool)
+    steps = env.unwrapped.config.episode_days * 86400 / env.unwrapped.config.decision_interval_s
+    every = max(1, int(steps) // GIF_FRAMES)
+    frames = []
+    for t in range(int(steps)):
+        action, state = law.predict(obs[None], state=state, episode_start=start, deterministic=True)
+        start = np.zeros(1, dtype=bool)
+        obs, _, terminated, truncated, _ = env.step(action[0])
+        if t % every == every - 1 or terminated or truncated:
+            frame = Image.fromarray(env.render())
+            frames.append(frame.resize((frame.width * 3 // 4, frame.height * 3 // 4), Image.Resampling.LANCZOS))
+        if terminated or truncated:
+            break
+    env.close()
+    palette = [f.convert("P", palette=Image.Palette.ADAPTIVE, colors=96) for f in frames]
+    palette[0].save(path, save_all=True, append_images=palette[1:], duration=120, loop=0, optimize=True)
+
+
+def benchmark_section(env_id: str) -> str:
+    """The task's section of the published benchmark (agents/pretrained/benchmark/results.md)."""
+    text = BENCHMARK.read_text()
+    match = re.search(rf"^#+ {re.escape(env_id)}\n(.*?)(?=^#+ |\Z)", text, flags=re.M | re.S)
+    return match.group(1).strip() if match else "(not in the published benchmark)"
+
+
+def task_page(env_id: str, target: str, controller: str) -> str:
+    module, _, name = target.partition(":")
+    cls = getattr(importlib.import_module(module), name)
+    doc = inspect.getdoc(cls) or ""
+    summary, _, sections = doc.partition("\n")
+    return "\n".join(
+        [
+            f"# {env_id}\n",
+            f'`gym.make("{env_id}")` · class `{module}.{name}` · vector env `gym.make_vec("{env_id}", num_envs=N)`\n',
+            summary,
+            "",
+            f"![an episode of {env_id} flown by {controller}]({env_id}.gif)\n",
+            f"*One episode (seed 1000, the benchmark's first held-out scenario) flown by `{controller}`, "
+            f"drawn by the env's own `render()`; {GIF_FRAMES} frames of the 10 days.*\n",
+            sections.strip(),
+            "",
+            "## Benchmark\n",
+            "From `agents/benchmark.py` (the [Agents](../agents.md) page explains the method; the table is "
+            "`agents/pretrained/benchmark/results.md`):\n",
+            benchmark_section(env_id),
+            "",
+        ]
+    )
+
+
+def on_files(files: Files, config: Any) -> Files:
+    sys.path.insert(0, str(ROOT))
+    timings = []
+    out = _work / "examples"
+    for path in sorted(EXAMPLES.glob("*.py")):
+        page, seconds = example_page(path, out)
+        timings.append((path.stem, seconds))
+        _add(files, config, f"examples/{path.stem}.md", content=page)
+        for made in out.glob(f"{path.stem}.png"):
+            _add(files, config, f"examples/{made.name}", path=made)
+    index = ["# Examples: the orbital-dynamics lecture, computed\n",
+             "Each page is a short script in `examples/` that reproduces a piece of the lecture the physics "
+             "comes from with `orbit_gym.physics`, draws a figure and asserts the numbers it states. The docs "
+             "build runs every one of them.\n",
+             "| example | what it shows | seconds in this build |", "|---|---|---|"]  # fmt: skip
+    for stem, seconds in timings:
+        doc = inspect.getdoc(_load(EXAMPLES / f"{stem}.py")) or stem
+        index.append(f"| [{stem}]({stem}.md) | {doc.splitlines()[0]} | {seconds:.1f} |")
+    _add(files, config, "examples/index.md", content="\n".join(index) + "\n")
+    for env_id, (target, controller) in TASKS.items():
+        gif = _work / f"{env_id}.gif"
+        task_gif(env_id, controller, gif)
+        _add(files, config, f"tasks/{env_id}.gif", path=gif)
+        _add(files, config, f"tasks/{env_id}.md", content=task_page(env_id, target, controller))
+    for image in re.findall(r"!\[[^\]]*\]\(([^)]+\.png)\)", (ROOT / "README.md").read_text()):
+        _add(files, config, f"readme/{image}", path=ROOT / image)
+    return files
+
+
+def readme_section(heading: str, depth: int) -> str:
+    """README.md's section under `heading` (up to the next heading of its level or above), its headings moved
+    so the section's own heading sits at `depth`, images pointing at their copies under readme/."""
+    lines = (ROOT / "README.md").read_text().splitlines()
+    level, start = None, None
+    for k, line in enumerate(lines):
+        m = re.match(r"^(#+) (.*)$", line)
+        if m and m.group(2).strip() == heading:
+            level, start = len(m.group(1)), k
+            break
+    if start is None or level is None:
+        raise ValueError(f"README.md has no heading {heading!r}")
+    end = len(lines)
+    fence = False
+    for k in range(start + 1, len(lines)):
+        fence ^= lines[k].startswith("```")
+        m = re.match(r"^(#+) ", lines[k])
+        if m and not fence and len(m.group(1)) <= level:
+            end = k
+            break
+    shift = depth - level
+    body, fence = [], False
+    for line in lines[start:end]:
+        if line.startswith("```"):
+            fence = not fence
+        m = re.match(r"^(#+) (.*)$", line)
+        if m and not fence:
+            line = "#" * max(1, len(m.group(1)) + shift) + " " + m.group(2)
+        body.append(line)
+    return "\n".join(body)
+
+
+def on_page_markdown(markdown: str, page: Any, config: Any, files: Files) -> str:
+    up = "../" * page.file.src_uri.count("/")
+
+    def include(m: re.Match[str]) -> str:
+        text = readme_section(m.group(2).strip(), int(m.group(1) or 2))
+        return re.sub(r"!\[([^\]]*)\]\(([^)]+\.png)\)", rf"![\1]({up}readme/\2)", text)
+
+    return re.sub(r"<!-- readme(?::(\d))?: (.*?) -->", include, markdown)

@@ -1,0 +1,63 @@
+site_name: orbit_gym
+site_description: Gymnasium environments for low-Earth-orbit station keeping, the propagator under them, classical controllers, RL baselines and their benchmark.
+docs_dir: docs
+site_dir: site
+strict: true
+repo_name: orbit_gym
+theme:
+  name: material
+  features:
+    - navigation.sections
+    - navigation.top
+    - content.code.copy
+  palette:
+    scheme: default
+markdown_extensions:
+  - admonition
+  - attr_list
+  - tables
+  - toc:
+      permalink: true
+  - pymdownx.details
+  - pymdownx.superfences
+hooks:
+  - docs/hooks.py
+plugins:
+  - search
+  - mkdocstrings:
+      handlers:
+        python:
+          paths: [.]
+          options:
+            docstring_style: null
+            show_source: false
+            show_root_heading: true
+            members_order: source
+            filters: ["!^_"]
+            heading_level: 2
+nav:
+  - Home: index.md
+  - Getting started: getting-started.md
+  - Tasks:
+      - Overview and customising: tasks/index.md
+      - OrbitKeep-v0: tasks/OrbitKeep-v0.md
+      - OrbitKeepRealistic-v0: tasks/OrbitKeepRealistic-v0.md
+      - SlotKeep-v0: tasks/SlotKeep-v0.md
+  - Physics: physics.md
+  - Agents: agents.md
+  - Performance: performance.md
+  - Examples:
+      - examples/index.md
+      - The conics: examples/conics.md
+      - Invariants of free motion: examples/invariants.md
+      - Reference frames: examples/frames.md
+      - Elements and state vectors: examples/coe_round_trip.md
+      - Orbit types and J2 drift: examples/orbit_types.md
+      - Perturbations ranked: examples/perturbations.md
+      - Drag decay and lifetime: examples/drag_lifetime.md
+      - Station keeping by each controller: examples/station_keeping.md
+  - API reference:
+      - orbit_gym.physics: api/physics.md
+      - orbit_gym.envs: api/envs.md
+      - orbit_gym.controllers: api/controllers.md
+      - Bridges (SB3, RLlib): api/bridges.md
