@@ -236,8 +236,9 @@ def algorithm_config(config: dict[str, Any]) -> Any:
 
 
 def set_initial_log_std(algo: Any, value: float) -> None:
-    """PPO's Gaussian starts with log std `value` in every action dimension: the bias of the policy head's
-    log-std half (its weights start near zero, RLlib's normc init), on the learner and then the env runners."""
+    """PPO's Gaussian starts with log std near `value` in every action dimension: `value` is written into the
+    bias of the policy head's log-std half (its weights are small at the start, so the log stds scatter by
+    ~0.2 around it), on the learner and then the env runners."""
     import torch
     from ray.rllib.core import DEFAULT_MODULE_ID
 
@@ -248,7 +249,10 @@ def set_initial_log_std(algo: Any, value: float) -> None:
             layer.bias[half:] = value
 
     algo.learner_group.foreach_learner(apply)
-    algo.env_runner_group.sync_weights(from_worker_or_learner_group=algo.learner_group, inference_only=True)
+    # a timeout: with RLlib's default of 0 the remote runners were seen to keep their old weights
+    algo.env_runner_group.sync_weights(
+        from_worker_or_learner_group=algo.learner_group, inference_only=True, timeout_seconds=60.0
+    )
 
 
 def start_ray(address: str | None, num_cpus: int | None, ship_package: bool) -> None:

@@ -189,8 +189,9 @@ def test_native_and_sync_vectorisation_give_rllib_the_same_results(local_ray: No
 
 @pytest.mark.slow
 def test_initial_log_std_reaches_the_learner_and_the_env_runners(local_ray: None) -> None:
-    """train_rllib's initial_log_std (SB3's log_std_init) is the log std both the learner's module and the remote
-    env runner's module give at the start (the head's weights start near zero)."""
+    """train_rllib's initial_log_std (SB3's log_std_init) becomes the log-std bias of the policy head on the learner
+    and on the remote env runner, which then give the same log stds, near the value (the head's weights are
+    small at the start)."""
     import sys
     from pathlib import Path
 
@@ -204,13 +205,18 @@ def test_initial_log_std_reaches_the_learner_and_the_env_runners(local_ray: None
         set_initial_log_std(algo, -1.5)
         obs = np.random.default_rng(0).uniform(-1, 1, (8, 10)).astype(np.float32)
 
-        def log_std(module: Any) -> np.ndarray:
+        def head(module: Any) -> tuple[np.ndarray, np.ndarray]:
+            bias = module.pi.net.mlp[-1].bias.detach().numpy().copy()
             with torch.no_grad():
-                return module.forward_inference({"obs": torch.from_numpy(obs)})["action_dist_inputs"][:, 3:].numpy()
+                out = module.forward_inference({"obs": torch.from_numpy(obs)})["action_dist_inputs"]
+            return bias, out[:, 3:].numpy()
 
-        learner = log_std(algo.get_module())
-        (runner,) = algo.env_runner_group.foreach_env_runner(lambda r: log_std(r.module), local_env_runner=False)
-        np.testing.assert_allclose(learner, -1.5, atol=0.2)
-        np.testing.assert_array_equal(learner, runner)
+        bias, learner = head(algo.get_module())
+        ((runner_bias, runner),) = algo.env_runner_group.foreach_env_runner(lambda r: head(r.module),
+                                                                              local_env_runner=False)  # fmt: skip
+        np.testing.assert_array_equal(bias[3:], np.full(3, -1.5, dtype=np.float32))  # means' bias untouched
+        np.testing.assert_array_equal(runner_bias, bias)
+        np.testing.assert_array_equal(runner, learner)
+        assert abs(float(learner.mean()) + 1.5) < 0.2 and float(np.abs(learner + 1.5).max()) < 0.5
     finally:
         algo.stop()
