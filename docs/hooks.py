@@ -138,10 +138,10 @@ def task_page(env_id: str, target: str, controller: str) -> str:
 
 
 def on_files(files: Files, config: Any) -> Files:
-    sys.path.insert(0, str(ROOT))
+    sys.path[:0] = [str(ROOT), str(EXAMPLES)]  # the examples import their shared _publish.py
     timings = []
     out = _work / "examples"
-    for path in sorted(EXAMPLES.glob("*.py")):
+    for path in sorted(EXAMPLES.glob("[a-z]*.py")):
         page, seconds = example_page(path, out)
         timings.append((path.stem, seconds))
         _add(files, config, f"examples/{path.stem}.md", content=page)

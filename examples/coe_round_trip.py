@@ -17,6 +17,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+from _publish import publish
 
 from orbit_gym.physics import R_EARTH, coe_to_rv, rv_to_coe
 
@@ -65,13 +66,9 @@ def main(out: Path) -> dict[str, float]:
     ax.semilogy(e, np.maximum(dr, 1e-12), ".", ms=2)
     ax.set(title="rv -> elements -> rv: position error of 2,000 random orbits", xlabel="eccentricity",
            ylabel="|r' - r| [m]")  # fmt: skip
-    fig.tight_layout()
-    out.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out / "coe_round_trip.png")
     lines = ["| element | Vallado Ex. 2-5 | orbit_gym |", "|---|---|---|"]
     lines += [f"| {k} | {want} | {float(ours[k]):.6f} |" for k, want in book.items()]
-    (out / "coe_round_trip.md").write_text("\n".join(lines) + "\n")
-    print("\n".join(lines))
+    publish(out, "coe_round_trip", fig, lines)
     print(f"round trip: max position error {dr.max():.1e} m, velocity {dv.max():.1e} m/s")
     return {"max_position_error_m": float(dr.max())}
 

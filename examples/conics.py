@@ -16,6 +16,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+from _publish import publish
 
 from orbit_gym.physics import (
     MU_EARTH,
@@ -105,9 +106,7 @@ def main(out: Path) -> dict[str, float]:
     ax_sun.set(title=f"the Earth about the Sun: e = {e_sun:.4f}, T = {t_sun:.1f} days", xlabel="x [AU]",
                ylabel="y [AU]", aspect="equal")  # fmt: skip
     ax_sun.legend(fontsize=8, loc="lower left")
-    fig.tight_layout()
-    out.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out / "conics.png")
+    publish(out, "conics", fig)
     found.update({"e_sun_earth": e_sun, "period_sun_earth_days": t_sun})
     for k, v in found.items():
         print(f"{k}: {v:.6g}")

@@ -21,6 +21,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+from _publish import publish
 
 from orbit_gym.physics import R_EARTH, ForceModel, PiecewiseExponential, ReentryError, propagate
 from orbit_gym.physics.decay import circular_decay_rate, circular_lifetime
@@ -83,13 +84,9 @@ def main(out: Path) -> dict[str, float]:
         ax_life.text(205, 365.25 * years * 1.15, label, fontsize=7)
     ax_life.set(title="orbital lifetime", xlabel="altitude [km]", ylabel="days")
     ax_life.legend(fontsize=8, loc="lower right")
-    fig.tight_layout()
-    out.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out / "drag_lifetime.png")
     lines = ["| altitude [km] | decay [m/day] | lifetime [days] |", "|---|---|---|"]
     lines += [f"| {h} | {r:,.1f} | {lt:,.0f} |" for h, (r, lt) in rows.items()]
-    (out / "drag_lifetime.md").write_text("\n".join(lines) + "\n")
-    print("\n".join(lines))
+    publish(out, "drag_lifetime", fig, lines)
     print(f"400 km, one day: propagate {-measured * DAY:.2f} m/day, analytic {-analytic * DAY:.2f} m/day")
     print(f"from 250 km: lifetime integral {life / DAY:.2f} days, propagate {flown / DAY:.2f} days")
     return {"decay_400km_m_per_day": -analytic * DAY, "lifetime_250km_days": life / DAY}

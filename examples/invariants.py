@@ -18,6 +18,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+from _publish import publish
 
 from orbit_gym.physics import (
     ForceModel,
@@ -81,9 +82,7 @@ def main(out: Path) -> dict[str, float]:
     ax_j2.plot(orbits, np.linalg.norm(e_vec, axis=1) - e, label="|e| - 0.7")
     ax_j2.set(title="with J2: h turns, |e| swings, E (with J2's potential) holds", xlabel="orbits")
     ax_j2.legend(fontsize=8)
-    fig.tight_layout()
-    out.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out / "invariants.png")
+    publish(out, "invariants", fig)
     for k, val in drift.items():
         print(f"max relative drift of {k} over 10 orbits: {val:.2e}")
     print(f"with J2: h turned {turn:.3f} deg in 10 orbits")

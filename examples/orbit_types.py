@@ -18,6 +18,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+from _publish import publish
 
 from orbit_gym.physics import (
     CRITICAL_INCLINATION,
@@ -108,9 +109,6 @@ def main(out: Path) -> dict[str, float]:
     ax_apse.set(title="J2 apsidal drift", xlabel="inclination [deg]", ylabel="dargp/dt [deg/day]")
     ax_node.legend(fontsize=8)
     ax_apse.legend(fontsize=8)
-    fig.tight_layout()
-    out.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out / "orbit_types.png")
     lines = ["| orbit | a [km] (table) | period [h] | e | i [deg] | dRAAN/dt [deg/day] | dargp/dt [deg/day] |",
              "|---|---|---|---|---|---|---|"]  # fmt: skip
     for r in table.values():
@@ -119,8 +117,7 @@ def main(out: Path) -> dict[str, float]:
                  f"{float(r['i_deg']):.2f}", f"{float(r['raan_deg_per_day']):+.4f}",
                  f"{float(r['argp_deg_per_day']):+.4f}"]  # fmt: skip
         lines.append(f"| {r['orbit']} | " + " | ".join(cells) + " |")
-    (out / "orbit_types.md").write_text("\n".join(lines) + "\n")
-    print("\n".join(lines))
+    publish(out, "orbit_types", fig, lines)
     return {"sso_inclination_deg": float(sso["i_deg"]), "geo_radius_km": float(geo["a_km"])}
 
 

@@ -24,6 +24,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+from _publish import publish
 
 from orbit_gym.physics import R_EARTH, ForceModel, NRLMSISTable, coe_to_rv
 
@@ -92,15 +93,11 @@ def main(out: Path) -> dict[str, float]:
     ax.title.set_fontsize(10)
     ax.grid(True, which="major", alpha=0.3)
     ax.legend(fontsize=8, ncol=2)
-    fig.tight_layout()
-    out.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out / "perturbations.png")
     lines = ["| force | 400 km | 500 km | 800 km | 20,202 km (GPS) | 35,786 km (GEO) |", "|---|---|---|---|---|---|"]
     for name in leo:
         cells = " | ".join("—" if math.isnan(r[name]) else f"{r[name]:.1e}" for r in at.values())
         lines.append(f"| {name} | {cells} |")
-    (out / "perturbations.md").write_text("\n".join(lines) + "\n")
-    print("\n".join(lines))
+    publish(out, "perturbations", fig, lines)
     print(f"the Moon overtakes J2 at ~{crossing / 1e3:,.0f} km")
     return {"j2_500km": leo["J2"], "moon_over_j2_km": crossing / 1e3}
 

@@ -16,6 +16,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+from _publish import publish
 
 from orbit_gym.controllers import CONTROLLERS
 from orbit_gym.envs import vector_env_class
@@ -87,9 +88,6 @@ def main(out: Path) -> dict[str, float]:
         ax_dv.set(title=f"{env_id}: Δv spent", xlabel="days", ylabel="m/s")
         ax_err.legend(fontsize=7, ncol=2, loc="lower left")
         ax_dv.legend(fontsize=7)
-    fig.tight_layout()
-    out.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out / "station_keeping.png")
     lines = ["| task | controller | return | time in band (window) | Δv [m/s] | drag Δv [m/s] |",
              "|---|---|---|---|---|---|"]  # fmt: skip
     for env_id, flown in runs.items():
@@ -97,8 +95,7 @@ def main(out: Path) -> dict[str, float]:
             in_band = float(np.sum(np.abs(r["error"]) <= float(r["band"]))) / 1440  # type: ignore[arg-type]
             lines.append(f"| {env_id} | {name} | {float(r['return']):.1f} | {100 * in_band:.1f} % "  # type: ignore[arg-type]
                          f"| {float(r['dv'][-1]):.3f} | {float(r['drag'][-1]):.3f} |")  # type: ignore[index]  # fmt: skip
-    (out / "station_keeping.md").write_text("\n".join(lines) + "\n")
-    print("\n".join(lines))
+    publish(out, "station_keeping", fig, lines)
     return {"feedback_return": float(ideal["feedback"]["return"])}  # type: ignore[arg-type]
 
 
