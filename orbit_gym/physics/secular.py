@@ -2,8 +2,8 @@
 that use them (sun-synchronous, frozen apsides).
 
 First-order averaged J2 theory, Vallado, *Fundamentals of Astrodynamics and
-Applications* (4th ed.), Eqs. 9-41 and 11-15; Curtis, *Orbital Mechanics for
-Engineering Students*, Eqs. 4.52-4.53. With n = sqrt(mu / a^3),
+Applications* (4th ed.), Eq. 9-41; Curtis, *Orbital Mechanics for
+Engineering Students* (3rd ed.), Eqs. 4.52-4.53. With n = sqrt(mu / a^3),
 p = a (1 - e^2):
 
     dRAAN/dt = -3/2 n J2 (R / p)^2 cos i                                    [rad/s]
