@@ -3,6 +3,8 @@ site_description: Gymnasium environments for low-Earth-orbit station keeping, th
 docs_dir: docs
 site_dir: site
 strict: true
+exclude_docs: |
+  hooks.py
 repo_name: orbit_gym
 theme:
   name: material
