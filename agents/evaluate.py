@@ -97,8 +97,9 @@ def load_policy(spec: str, n_envs: int, override: dict[str, Any] | None, notes: 
         return Policy(spec, CONTROLLERS[spec]())
     spec_model, _, spec_stats = spec.partition("::")  # MODEL.zip::STATS.pkl names the statistics explicitly
     path = Path(spec_model)
-    if rllib_checkpoint(path) is not None:
-        return load_rllib_policy(spec, path, override, notes)
+    checkpoint = rllib_checkpoint(path)
+    if checkpoint is not None:
+        return load_rllib_policy(spec, path, checkpoint, override, notes)
     if path.is_dir():
         model_file = path / MODEL
     elif path.suffix == ".zip" or path.exists():
@@ -114,13 +115,7 @@ def load_policy(spec: str, n_envs: int, override: dict[str, Any] | None, notes: 
     if stats.name == "vecnormalize.pkl" and model_file.name == "best_model.zip":
         notes.append(f"{spec}: rl_zoo3 keeps only the final statistics; {model_file} runs with {stats}")
     config = run_config(model_file)
-    trained = {} if config is None else dict(config["env_kwargs"])
-    env_id = "OrbitKeep-v0" if config is None else str(config.get("env_id", "OrbitKeep-v0"))
-    if config is None:
-        notes.append(f"{spec}: no config.yml beside it; assuming it was trained in the default env")
-    env_kwargs = trained if override is None else override
-    if override is not None and override != trained:
-        notes.append(f"{spec}: trained with env kwargs {trained}, evaluated with {override} (--env-kwargs)")
+    env_id, env_kwargs = trained_env(spec, config, override, notes)
     from stable_baselines3.common.vec_env import VecNormalize
 
     from orbit_gym.sb3 import OrbitKeepSB3VecEnv
@@ -154,10 +149,25 @@ def rllib_checkpoint(path: Path) -> Path | None:
     return None
 
 
-def load_rllib_policy(spec: str, path: Path, override: dict[str, Any] | None, notes: list[str]) -> Policy:
-    """An RLlib run or checkpoint (train_rllib.py's) as a frozen policy, in the env its run was trained for."""
-    checkpoint = rllib_checkpoint(path)
-    assert checkpoint is not None
+def trained_env(
+    spec: str, config: dict[str, Any] | None, override: dict[str, Any] | None, notes: list[str]
+) -> tuple[str, dict[str, Any]]:
+    """(env id, env kwargs) a trained run flies in: its config.yml's, or `override` (--env-kwargs); the notes
+    say when there is no config or the override changes the env."""
+    trained = {} if config is None else dict(config["env_kwargs"])
+    env_id = "OrbitKeep-v0" if config is None else str(config.get("env_id", "OrbitKeep-v0"))
+    if config is None:
+        notes.append(f"{spec}: no config.yml beside it; assuming it was trained in the default env")
+    if override is not None and override != trained:
+        notes.append(f"{spec}: trained with env kwargs {trained}, evaluated with {override} (--env-kwargs)")
+    return env_id, trained if override is None else override
+
+
+def load_rllib_policy(
+    spec: str, path: Path, checkpoint: Path, override: dict[str, Any] | None, notes: list[str]
+) -> Policy:
+    """An RLlib run (`path`) or checkpoint (train_rllib.py's; `checkpoint`, from `rllib_checkpoint`) as a frozen
+    policy, in the env its run was trained for."""
     try:
         from orbit_gym.rllib import RLlibPolicy
     except ImportError:
@@ -165,13 +175,7 @@ def load_rllib_policy(spec: str, path: Path, override: dict[str, Any] | None, no
     if not (checkpoint / "rllib_checkpoint.json").is_file():
         raise UserError(f"--policy {spec!r}: {checkpoint} is not a finished RLlib checkpoint")
     config = run_config(checkpoint)
-    if config is None:
-        notes.append(f"{spec}: no config.yml beside it; assuming it was trained in the default env")
-    trained = {} if config is None else dict(config["env_kwargs"])
-    env_id = "OrbitKeep-v0" if config is None else str(config["env_id"])
-    env_kwargs = trained if override is None else override
-    if override is not None and override != trained:
-        notes.append(f"{spec}: trained with env kwargs {trained}, evaluated with {override} (--env-kwargs)")
+    env_id, env_kwargs = trained_env(spec, config, override, notes)
     try:
         predictor = RLlibPolicy.load(checkpoint)
     except Exception as exc:  # a damaged or foreign checkpoint: all mean the same to the user

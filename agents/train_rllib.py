@@ -337,7 +337,8 @@ def worker_report(algo: Any) -> tuple[str, str]:
     group = algo.env_runner_group
     found = group.foreach_env_runner(probe, local_env_runner=group.num_remote_env_runners() == 0)
     threads = "; ".join(f"numba {n} ({layer}), torch {t}" for n, layer, t in sorted({f[:3] for f in found}))
-    return threads, f"{len(found)} on {len({f[3] for f in found})} node{'s' * (len({f[3] for f in found}) > 1)}"
+    nodes = len({f[3] for f in found})
+    return threads, f"{len(found)} on {nodes} node{'s' if nodes > 1 else ''}"
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -52,14 +52,15 @@ def _load(path: Path) -> Any:
     return module
 
 
-def example_page(path: Path, out: Path) -> tuple[str, float]:
-    """Run example `path` into `out`; its page (markdown) and the seconds it took."""
+def example_page(path: Path, out: Path) -> tuple[str, str, float]:
+    """Run example `path` into `out`; its title, its page (markdown) and the seconds it took."""
     module = _load(path)
     started = time.perf_counter()
     module.main(out)
     seconds = time.perf_counter() - started
     doc = inspect.getdoc(module) or path.stem
-    title, _, body = doc.partition("\n")
+    head, _, body = doc.partition("\n\n")  # the docstring's first paragraph is the title
+    title = " ".join(head.split())
     body = re.sub(r"\n\s*python examples/\S+\.py \[OUT_DIR\]\s*$", "", body.strip())
     parts = [f"# {title.rstrip('.')}\n", body, ""]
     figure = out / f"{path.stem}.png"
@@ -73,7 +74,7 @@ def example_page(path: Path, out: Path) -> tuple[str, float]:
     parts += ['??? example "The script"', "", "    ```python"]
     parts += [f"    {line}" if line else "" for line in path.read_text().splitlines()]
     parts += ["    ```", ""]
-    return "\n".join(parts), seconds
+    return title, "\n".join(parts), seconds
 
 
 def task_gif(env_id: str, controller: str, path: Path) -> None:
@@ -142,8 +143,8 @@ def on_files(files: Files, config: Any) -> Files:
     timings = []
     out = _work / "examples"
     for path in sorted(EXAMPLES.glob("[a-z]*.py")):
-        page, seconds = example_page(path, out)
-        timings.append((path.stem, seconds))
+        title, page, seconds = example_page(path, out)
+        timings.append((path.stem, title, seconds))
         _add(files, config, f"examples/{path.stem}.md", content=page)
         for made in out.glob(f"{path.stem}.png"):
             _add(files, config, f"examples/{made.name}", path=made)
@@ -152,9 +153,8 @@ def on_files(files: Files, config: Any) -> Files:
              "comes from with `orbit_gym.physics`, draws a figure and asserts the numbers it states. The docs "
              "build runs every one of them.\n",
              "| example | what it shows | seconds in this build |", "|---|---|---|"]  # fmt: skip
-    for stem, seconds in timings:
-        doc = inspect.getdoc(_load(EXAMPLES / f"{stem}.py")) or stem
-        index.append(f"| [{stem}]({stem}.md) | {doc.splitlines()[0]} | {seconds:.1f} |")
+    for stem, title, seconds in timings:
+        index.append(f"| [{stem}]({stem}.md) | {title} | {seconds:.1f} |")
     _add(files, config, "examples/index.md", content="\n".join(index) + "\n")
     for env_id, (target, controller) in TASKS.items():
         gif = _work / f"{env_id}.gif"

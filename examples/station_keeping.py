@@ -44,7 +44,7 @@ def fly(env_id: str, name: str) -> dict[str, np.ndarray | float]:
             break
     band = env.config.window_m if "slot_error_m" in info else env.config.band_m  # type: ignore[attr-defined]
     return {"error": np.array(errors), "dv": np.array(dv), "drag": np.array(drag), "return": total,
-            "band": band, "dt": env.config.decision_interval_s}  # fmt: skip
+            "band": band, "dt": env.config.decision_interval_s, "steps": env.max_episode_steps}  # fmt: skip
 
 
 def main(out: Path) -> dict[str, float]:
@@ -63,7 +63,7 @@ def main(out: Path) -> dict[str, float]:
     window = float(slot["slot_mpc"]["band"])  # type: ignore[arg-type]
     for name in ("slot_deadband", "slot_mpc"):  # the slot held >= 95 % of the episode
         assert np.mean(np.abs(slot[name]["error"]) <= window) >= 0.95, name  # type: ignore[operator]
-    assert np.sum(np.abs(slot["noop"]["error"]) <= window) / 1440 < 0.1  # type: ignore[operator]  # it ends early
+    assert np.sum(np.abs(slot["noop"]["error"]) <= window) / slot["noop"]["steps"] < 0.1  # type: ignore[operator]  # it ends early
 
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
@@ -92,7 +92,7 @@ def main(out: Path) -> dict[str, float]:
              "|---|---|---|---|---|---|"]  # fmt: skip
     for env_id, flown in runs.items():
         for name, r in flown.items():
-            in_band = float(np.sum(np.abs(r["error"]) <= float(r["band"]))) / 1440  # type: ignore[arg-type]
+            in_band = float(np.sum(np.abs(r["error"]) <= float(r["band"]))) / float(r["steps"])  # type: ignore[arg-type]
             lines.append(f"| {env_id} | {name} | {float(r['return']):.1f} | {100 * in_band:.1f} % "  # type: ignore[arg-type]
                          f"| {float(r['dv'][-1]):.3f} | {float(r['drag'][-1]):.3f} |")  # type: ignore[index]  # fmt: skip
     publish(out, "station_keeping", fig, lines)

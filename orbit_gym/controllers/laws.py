@@ -71,6 +71,16 @@ class NoOp(Controller):
         return np.zeros((obs.shape[0], 3), dtype=np.float32)
 
 
+def dead_band(
+    error: NDArray[np.float32], burning: NDArray[np.bool_], low: float, high: float, thrust: float
+) -> NDArray[np.float32]:
+    """Along-track actions of the dead-band rule: burn at `thrust` below `low`, keep burning up to `high`."""
+    fire = (error < low) | (burning & (error < high))
+    actions = np.zeros((error.shape[0], 3), dtype=np.float32)
+    actions[:, 1] = np.where(fire, thrust, 0.0)
+    return actions
+
+
 @dataclass
 class Deadband(Controller):
     """Prograde burns with hysteresis: start below `low`, stop above `high` (in bands of sma error).
@@ -90,10 +100,7 @@ class Deadband(Controller):
     def command(self, obs: NDArray[np.float32]) -> NDArray[np.float32]:
         err = obs[:, O_SMA]
         burning = obs[:, _T] > 0.0
-        fire = (err < self.low) | (burning & (err < self.high))
-        actions = np.zeros((obs.shape[0], 3), dtype=np.float32)
-        actions[:, 1] = np.where(fire, self.thrust, 0.0)
-        return actions
+        return dead_band(err, burning, self.low, self.high, self.thrust)
 
 
 @dataclass
@@ -153,10 +160,7 @@ class SlotDeadband(Controller):
         goal = np.clip(self.slot_gain * obs[:, slot.O_SLOT], -self.max_offset, self.max_offset)
         error = obs[:, slot.O_SMA] - goal  # [band]
         burning = obs[:, slot.O_ORBIT + 6] > 0.0  # the last applied thrust's T entry
-        fire = (error < self.low) | (burning & (error < self.high))
-        actions = np.zeros((obs.shape[0], 3), dtype=np.float32)
-        actions[:, 1] = np.where(fire, self.thrust, 0.0)
-        return actions
+        return dead_band(error, burning, self.low, self.high, self.thrust)
 
 
 @dataclass
