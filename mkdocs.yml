@@ -62,4 +62,5 @@ nav:
       - orbit_gym.physics: api/physics.md
       - orbit_gym.envs: api/envs.md
       - orbit_gym.controllers: api/controllers.md
+      - orbit_gym.wrappers: api/wrappers.md
       - Bridges (SB3, RLlib): api/bridges.md

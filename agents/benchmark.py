@@ -2,6 +2,7 @@
 
     python agents/benchmark.py --out agents/pretrained/benchmark   # the published table (~5 min here)
     python agents/benchmark.py --quick --out /tmp/bench  # a smoke run: 4 short episodes a task (CI)
+    python agents/benchmark.py --shift dense_air --shift noisy_navigation --out DIR  # robustness (--shift list)
 
 For each task (`--env`, repeatable; default all): the classical controllers that read its observation, and
 every trained policy in `--pretrained` (default agents/pretrained/<env id>/<algo>/seed<k>/, made by
@@ -20,7 +21,11 @@ policy it reports:
 - the physical upper bound of each: return <= the optimum (in band every step, giving back exactly drag's
   delta-v; from the laws that flew the whole episode), time in band <= 100 %, delta-v >= drag delta-v;
 - the spread of the scenarios: density scale and mean density at the spacecraft over the episodes;
-- performance profiles: the fraction of episodes whose return / optimum exceeds tau.
+- performance profiles: the fraction of episodes whose return / optimum exceeds tau;
+- with `--shift NAME` (repeatable; `--shift list` describes them: dense_air, weak_thruster, frequent_outages,
+  noisy_navigation), every policy again on the same episodes with the shift's env kwargs laid over the
+  scenario, and its loss against the nominal run, paired per episode (on the realistic tasks; OrbitKeep-v0
+  runs nominal only).
 
 Writes DIR/results.json, DIR/results.md and DIR/<env id>_profile.png, DIR/<env id>_iqm.png (staged, then
 moved in: a failed run leaves DIR as it was). Bad input exits with status 2 and one line.
@@ -39,7 +44,7 @@ from typing import Any
 
 import numpy as np
 from evaluate import Policy, load_policy, publish, run_episodes, table_cells
-from runs import ALGOS, MODEL, Parser, UserError, positive
+from runs import ENTRANTS, MODEL, Parser, UserError, positive
 
 from orbit_gym import ENV_IDS
 from orbit_gym.controllers import CONTROLLERS
@@ -58,16 +63,49 @@ def parse_args(argv: list[str] | None) -> Any:
     p.add_argument("--env", action="append", choices=ENV_IDS, help="task ids (default: all)")
     p.add_argument("--episodes", type=positive, default=50, help="held-out episodes per task")
     p.add_argument("--seed", type=int, default=1000, help="episode k uses seed + k (held out: >= 1000)")
-    p.add_argument("--pretrained", type=Path, default=PRETRAINED, help="folder of <env id>/<algo>/seed<k>/")
+    p.add_argument("--pretrained", type=Path, default=PRETRAINED, help="folder of <env id>/<entrant>/seed<k>/")
+    p.add_argument(
+        "--shift",
+        action="append",
+        default=None,
+        help="also evaluate under this named shift (repeatable; 'list' prints them); the realistic tasks only",
+    )
     return p.parse_args(argv)
 
 
+SHIFTS: dict[str, tuple[dict[str, Any], str]] = {
+    "dense_air": (
+        {"density_scale_range": (1.25, 1.6)},
+        "denser air than NRLMSIS predicts: the hidden density scale drawn from 1.25-1.6 (nominal 0.8-1.25)",
+    ),
+    "weak_thruster": (
+        {"thrust_scale_sigma": 0.10, "pointing_sigma_deg": 3.0},
+        "a degraded thruster: calibration error 10 % and pointing error 3 deg per axis, 1 sigma (nominal 3 %, 1 deg)",
+    ),
+    "frequent_outages": (
+        {"outage_rate_per_day": 0.6},
+        "thruster outages three times as often: 0.6 a day, 2-8 h each (nominal 0.2)",
+    ),
+    "noisy_navigation": (
+        {"nav_velocity_sigma_mps": 0.2},
+        "navigation velocity noise doubled: 0.2 m/s per axis, 1 sigma (nominal 0.1; position noise stays 10 m)",
+    ),
+}
+"""--shift NAME: (env kwargs laid over every policy's env, what it means); the realistic tasks' kwargs"""
+SHIFT_TASKS = ("OrbitKeepRealistic-v0", "SlotKeep-v0")
+"""the tasks whose scenario the shifts change (OrbitKeep-v0 has no navigation error, outages or thruster errors)"""
+
+
+def shift_list() -> str:
+    return "\n".join(f"{name}: {what} ({kwargs})" for name, (kwargs, what) in SHIFTS.items())
+
+
 def policies_for(env_id: str, pretrained: Path, n: int, notes: list[str]) -> dict[str, list[Policy]]:
-    """{name: [policy per training seed]}: the controllers that read the task, then each algorithm's runs."""
+    """{name: [policy per training seed]}: the controllers that read the task, then each entrant's runs."""
     found: dict[str, list[Policy]] = {
         name: [Policy(name, cls())] for name, cls in CONTROLLERS.items() if env_id in cls.tasks
     }
-    for algo in ALGOS:
+    for algo in ENTRANTS:
         runs = [run for run in sorted((pretrained / env_id / algo).glob("seed*")) if (run / MODEL).is_file()]
         loaded = [load_policy(str(run), n, None, notes) for run in runs]
         for policy, run in zip(loaded, runs, strict=True):
@@ -130,6 +168,7 @@ def evaluate_task(
         spent, drag = metric("delta_v_mps"), metric("drag_delta_v_mps")
         row = {
             "kind": "classical" if name in classical else "trained",
+            "uses": list(policies[name][0].uses or []),
             "runs": [p.name for p in policies[name]],
             "return_iqm": iqm[name][0],
             "return_iqm_ci95": [iqm[name][1], iqm[name][2]],
@@ -168,6 +207,49 @@ def evaluate_task(
     }
 
 
+def shift_rows(nominal: dict[str, Any], shifted: dict[str, Any], reps: int) -> dict[str, Any]:
+    """Per policy: the return under a shift and its loss against the nominal run, paired per episode (each
+    policy's mean over its training seeds, nominal minus shifted; mean with a 95 % bootstrap interval)."""
+    out: dict[str, Any] = {}
+    for name, row in shifted["policies"].items():
+        base = np.array(nominal["policies"][name]["returns"]).mean(axis=0)
+        loss, low, high = mean_interval(base - np.array(row["returns"]).mean(axis=0), reps)
+        out[name] = {
+            "return_iqm": row["return_iqm"],
+            "return_mean": row["return_mean"],
+            "loss_mean": loss,
+            "loss_ci95": [low, high],
+            "ended_early": row["ended_early"],
+            "episodes": row["episodes"],
+        }
+    return out
+
+
+def shift_markdown(env_id: str, task: dict[str, Any]) -> str:
+    """The table of one task under every shift asked for: each policy's mean return and its loss."""
+    names = list(task["shifts"])
+    lines = [
+        f"### {env_id} under shift",
+        "",
+        "Mean return on the same held-out episodes under each shift, and the loss against the nominal run "
+        "(nominal minus shifted, paired per episode, mean [95 % CI]); lower loss is more robust.",
+        "",
+        "| policy | uses | nominal | " + " | ".join(names) + " |",
+        "|---|---|---|" + "---|" * len(names),
+    ]
+    for name, row in task["policies"].items():
+        if name == "noop":
+            continue
+        cells = []
+        for shift in names:
+            c = task["shifts"][shift]["policies"][name]
+            lo, hi = c["loss_ci95"]
+            cells.append(f"{c['return_mean']:.1f} (−{c['loss_mean']:.1f} [{lo:.1f}, {hi:.1f}])")
+        uses = ", ".join(row["uses"]) or ("—" if row["kind"] == "trained" else "classical")
+        lines.append(f"| {name} | {uses} | {row['return_mean']:.1f} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
 def _quantiles(values: list[float]) -> dict[str, float]:
     v = np.asarray(values, dtype=float)
     return {"min": float(v.min()), "median": float(np.median(v)), "max": float(v.max())}
@@ -188,11 +270,11 @@ def markdown(env_id: str, task: dict[str, Any], episodes: int, seed: int) -> str
             else "."
         ),
         "",
-        "| policy | runs | return IQM [95 % CI] | mean | paired Δ vs best classical [95 % CI] | "
+        "| policy | uses | runs | return IQM [95 % CI] | mean | paired Δ vs best classical [95 % CI] | "
         + ("time in window | RMS slot error [m] | " if slot else "")
         + "time in band | RMS sma error [m] | Δv [m/s] | drag Δv [m/s] | Δv efficiency | ended early |",
-        "|---|---|---|---|---|" + ("---|---|" if slot else "") + "---|---|---|---|---|---|",
-        "| *bound* | | ≤ optimum | ≤ optimum | | "
+        "|---|---|---|---|---|---|" + ("---|---|" if slot else "") + "---|---|---|---|---|---|",
+        "| *bound* | | | ≤ optimum | ≤ optimum | | "
         + ("≤ 100 % | ≥ 0 | " if slot else "")
         + "≤ 100 % | ≥ 0 | ≥ drag Δv | | ≈ 1 | 0 |",
     ]
@@ -201,8 +283,9 @@ def markdown(env_id: str, task: dict[str, Any], episodes: int, seed: int) -> str
         paired = row["paired_vs_best_classical"]
         diff = "—" if paired is None else f"{paired['mean']:+.1f} [{paired['ci95'][0]:+.1f}, {paired['ci95'][1]:+.1f}]"
         eff, window = table_cells(row, slot)
+        uses = ", ".join(row["uses"]) or ("—" if row["kind"] == "trained" else "classical")
         lines.append(
-            f"| {name} | {len(row['runs'])} | {row['return_iqm']:.1f} [{low:.1f}, {high:.1f}] | "
+            f"| {name} | {uses} | {len(row['runs'])} | {row['return_iqm']:.1f} [{low:.1f}, {high:.1f}] | "
             f"{row['return_mean']:.1f} | {diff} | {window}{100 * row['time_in_band']:.2f} % | "
             f"{row['rms_sma_error_m']:.1f} | {row['delta_v_mps']:.3f} | {row['drag_delta_v_mps']:.3f} | {eff} | "
             f"{row['ended_early']} / {row['episodes']} |"
@@ -269,7 +352,16 @@ def main(argv: list[str] | None = None) -> int:
     env_kwargs = {"episode_days": QUICK_DAYS} if args.quick else {}
     reps = QUICK_REPS if args.quick else REPS
     notes: list[str] = []
+    shifts = args.shift or []
+    if "list" in shifts:
+        print(shift_list())
+        return 0
     try:
+        for name in shifts:
+            if name not in SHIFTS:
+                raise UserError(f"--shift: {name!r} is not one of {', '.join(SHIFTS)} (--shift list describes them)")
+        if shifts and args.env and set(args.env) - set(SHIFT_TASKS):
+            raise UserError(f"--shift: the shifts change the realistic tasks only ({', '.join(SHIFT_TASKS)})")
         if args.out.exists() and not args.out.is_dir():
             raise UserError(f"--out: {args.out} is a file, not a folder")
         if args.seed < 1000:
@@ -304,10 +396,19 @@ def main(argv: list[str] | None = None) -> int:
             task = evaluate_task(env_id, policies[env_id], episodes, args.seed, env_kwargs, reps)
             results["tasks"][env_id] = task
             sections.append(markdown(env_id, task, episodes, args.seed))
+            if shifts and env_id in SHIFT_TASKS:
+                task["shifts"] = {}
+                for name in shifts:
+                    print(f"  shift {name}:", flush=True)
+                    kwargs = {**env_kwargs, **SHIFTS[name][0]}
+                    shifted = evaluate_task(env_id, policies[env_id], episodes, args.seed, kwargs, reps)
+                    task["shifts"][name] = {"env_kwargs": kwargs, "policies": shift_rows(task, shifted, reps)}
+                sections.append(shift_markdown(env_id, task))
             files += plots(env_id, task, staging)
         results["seconds"] = time.time() - started
         results["files"] = files
-        command = "python agents/benchmark.py" + (" --quick" if args.quick else "") + " --out DIR"
+        command = "python agents/benchmark.py" + (" --quick" if args.quick else "")
+        command += "".join(f" --shift {name}" for name in shifts) + " --out DIR"
         head = f"Made by `{command}` in {results['seconds']:.0f} s.\n\n"
         (staging / "results.md").write_text(head + "\n".join(sections))
         (staging / "results.json").write_text(json.dumps(results, indent=1))

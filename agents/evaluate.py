@@ -47,6 +47,7 @@ import numpy as np
 from runs import (
     CHECKPOINTS,
     CONFIG,
+    ENTRANTS,
     MODEL,
     RLLIB_CHECKPOINT,
     Parser,
@@ -72,22 +73,33 @@ class Policy:
     env_kwargs: dict[str, Any] | None = None  # the env it was trained for (None: a controller)
     env_id: str | None = None  # the task it was trained for (None: a controller)
 
+    wrappers: list[dict[str, Any]] | None = None  # its run's orbit_gym.wrappers (None: none)
+    uses: list[str] | None = None  # what it uses beyond the observation (config.yml's `uses`)
+
     state: Any = None  # a stateful controller's memory (SB3's `state` of predict)
     starts: Any = None  # which episodes start at this call (SB3's `episode_start`)
+    augment: Any = None  # the wrappers' augmenter of the current episodes
 
     def act(self, obs: np.ndarray) -> np.ndarray:
+        starts = self.starts
+        if self.augment is not None:
+            obs = self.augment.step(obs, starts)
         if self.normalizer is not None:
             obs = self.normalizer.normalize_obs(obs)
-        action, self.state = self.predictor.predict(
-            obs, state=self.state, episode_start=self.starts, deterministic=True
-        )
+        action, self.state = self.predictor.predict(obs, state=self.state, episode_start=starts, deterministic=True)
         self.starts = np.zeros(len(obs), dtype=bool)
-        return np.asarray(action, dtype=np.float32)
+        action = np.asarray(action, dtype=np.float32)
+        return action if self.augment is None else self.augment.action(action)
 
-    def begin(self, n: int) -> None:
-        """A new set of `n` episodes: the memory starts afresh."""
+    def begin(self, n: int, env: Any = None) -> None:
+        """A new set of `n` episodes (in `env`, a vector env or a single one): the memory starts afresh."""
         self.state = None
         self.starts = np.ones(n, dtype=bool)
+        if self.wrappers:
+            from orbit_gym.wrappers import augmenter
+
+            space = getattr(env, "single_observation_space", None) or env.observation_space
+            self.augment = augmenter(self.wrappers, space, str(self.env_id))
 
 
 def load_policy(spec: str, n_envs: int, override: dict[str, Any] | None, notes: list[str]) -> Policy:
@@ -125,8 +137,10 @@ def load_policy(spec: str, n_envs: int, override: dict[str, Any] | None, notes: 
         model = algo_class(algo).load(str(model_file), device="cpu")
     except Exception as exc:  # zipfile.BadZipFile, pickle errors, ...: all mean the same to the user
         raise UserError(f"--policy {spec!r}: cannot load model {model_file}: {exc}") from None
+    wrappers = [] if config is None else list(config.get("wrappers") or [])
     try:
-        normalizer = VecNormalize.load(str(stats), OrbitKeepSB3VecEnv(n_envs, env_id=env_id, **env_kwargs))
+        venv = OrbitKeepSB3VecEnv(n_envs, env_id=env_id, wrappers=wrappers, **env_kwargs)
+        normalizer = VecNormalize.load(str(stats), venv)
     except Exception as exc:
         raise UserError(f"--policy {spec!r}: cannot load {stats}: {exc}") from None
     if normalizer.obs_rms.mean.shape != model.observation_space.shape:
@@ -134,9 +148,11 @@ def load_policy(spec: str, n_envs: int, override: dict[str, Any] | None, notes: 
     normalizer.training = False
     normalizer.norm_reward = False
     name = path.name if path.is_dir() else (model_file.parent.name if model_file.name == MODEL else model_file.stem)
-    if re.fullmatch(r"seed\d+", name):  # the shipped layout, <env id>/<algo>/seed<k>/: say which algorithm
-        name = f"{algo}-{name}"
-    return Policy(name, model, normalizer, env_kwargs, env_id)
+    if re.fullmatch(r"seed\d+", name):  # the shipped layout, <env id>/<entrant>/seed<k>/: say which entrant
+        entrant = model_file.parent.parent.name
+        name = f"{entrant if entrant in ENTRANTS else algo}-{name}"
+    uses = None if config is None else list(config.get("uses") or [])
+    return Policy(name, model, normalizer, env_kwargs, env_id, wrappers, uses)
 
 
 def rllib_checkpoint(path: Path) -> Path | None:
@@ -219,7 +235,7 @@ def run_episodes(
     env = vector_env_class(env_id)(episodes, **env_kwargs)
     steps = env.max_episode_steps
     obs, info = env.reset(seed=seed, options=options)
-    policy.begin(episodes)
+    policy.begin(episodes, env)
     slot_task = "slot_error_m" in info
     last = slice(9, 12) if slot_task else slice(7, 10)  # the last applied thrust's entries
     slot_errors = np.full((steps, episodes), np.nan)
@@ -391,7 +407,7 @@ def record_video(
 
     env = env_class(env_id)(render_mode="rgb_array", **env_kwargs)
     obs, _ = env.reset(seed=seed)
-    policy.begin(1)
+    policy.begin(1, env)
     frames = [env.render()]
     for _ in range(steps):
         obs, _, terminated, _, _ = env.step(policy.act(obs[None])[0])

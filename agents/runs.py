@@ -38,6 +38,16 @@ PROGRESS = "progress.jsonl"
 """an RLlib run's results, one JSON line per training iteration"""
 ALGOS = ("ppo", "recurrent_ppo", "sac")
 """the algorithms train.py trains (the checkpoint prefix is the name)"""
+ENTRANTS: dict[str, tuple[str, str]] = {
+    "ppo": ("ppo", "ppo.yml"),
+    "recurrent_ppo": ("recurrent_ppo", "recurrent_ppo.yml"),
+    "sac": ("sac", "sac.yml"),
+    "history_ppo": ("ppo", "history_ppo.yml"),
+    "kalman_ppo": ("ppo", "kalman_ppo.yml"),
+    "residual_ppo": ("ppo", "residual_ppo.yml"),
+}
+"""the benchmark's learning entrants: name -> (algorithm, its hyperparameter file in agents/hyperparams/); an
+entrant's wrappers (orbit_gym.wrappers) are in its file, its shipped runs in pretrained/<env id>/<name>/"""
 RUN_FILES = (CONFIG, MODEL, STATS, BEST, BEST_STATS, "evaluations.npz", "command.txt", RLLIB_CHECKPOINT, PROGRESS)
 _CHECKPOINT = re.compile(r"(?P<prefix>.+)_(?P<steps>\d+)_steps\.zip")
 
@@ -245,6 +255,7 @@ __all__ = [
     "BEST_STATS",
     "CHECKPOINTS",
     "CONFIG",
+    "ENTRANTS",
     "MODEL",
     "PROGRESS",
     "RLLIB_CHECKPOINT",

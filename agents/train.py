@@ -171,6 +171,8 @@ def plan(args: Any) -> tuple[dict[str, Any], Path | None, Path | None, list[str]
         check_env_kwargs(env_kwargs, env_id=env_id)
         config = {"algo": algo, "env_id": env_id, "seed": 0 if args.seed is None else args.seed}
         config["env_kwargs"] = env_kwargs
+        config["wrappers"] = check_wrappers(hp.pop("wrappers", None) or [], env_id)
+        config["uses"] = policy_uses(algo, config["wrappers"])
         config["hyperparams"] = hp
         config["run"] = {}
         source = (None, None)
@@ -195,6 +197,32 @@ def plan(args: Any) -> tuple[dict[str, Any], Path | None, Path | None, list[str]
             notes.append(f"warning: {name} {run[name]:,} > n_timesteps {total:,}: {what} will be written")
     config["run"] = run
     return config, source[0], source[1], notes
+
+
+def check_wrappers(specs: Any, env_id: str) -> list[dict[str, Any]]:
+    """The hyperparameter entry's `wrappers` list (orbit_gym.wrappers), checked by building it once."""
+    from orbit_gym.envs import vector_env_class
+    from orbit_gym.wrappers import augmenter
+
+    if not isinstance(specs, list):
+        raise UserError(f"--hyperparams: wrappers must be a list of {{name: ..., ...}} entries (got {specs!r})")
+    space = vector_env_class(env_id)(1).single_observation_space
+    try:
+        augmenter(specs, space, env_id)  # type: ignore[arg-type]
+    except ValueError as exc:
+        raise UserError(f"--hyperparams: {exc}") from None
+    return [dict(w) for w in specs]
+
+
+def policy_uses(algo: str, wrappers: list[dict[str, Any]]) -> list[str]:
+    """What the policy uses beyond the last observation (DESIGN's `uses`): history, filter, planner (from its
+    wrappers), recurrent (RecurrentPPO's LSTM)."""
+    from orbit_gym.wrappers import uses
+
+    out = uses(wrappers)
+    if algo == "recurrent_ppo":
+        out.append("recurrent")
+    return out
 
 
 def numba_layer() -> str:
@@ -240,8 +268,11 @@ def main(argv: list[str] | None = None) -> int:
     algo_cls = algo_class(algo)
     n_envs = int(hp["n_envs"])
     env_id = config["env_id"]
-    train_env = make_sb3_vec_env(env_id, n_envs, seed=seed, **env_kwargs)
-    eval_env = make_sb3_vec_env(env_id, min(run["eval_episodes"], 8), seed=seed + 10_000, **env_kwargs)
+    wrappers = config.get("wrappers") or []
+    train_env = make_sb3_vec_env(env_id, n_envs, seed=seed, wrappers=wrappers, **env_kwargs)
+    eval_env = make_sb3_vec_env(
+        env_id, min(run["eval_episodes"], 8), seed=seed + 10_000, wrappers=wrappers, **env_kwargs
+    )
     if hp.get("normalize", False):
         if source_stats is not None:
             train_env = VecNormalize.load(str(source_stats), train_env)

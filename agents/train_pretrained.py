@@ -1,11 +1,14 @@
-"""Retrain the shipped policies: every (task, algorithm, seed) with its default hyperparameters.
+"""Retrain the shipped policies: every (task, entrant, seed) with its hyperparameter file.
 
-    python agents/train_pretrained.py [--jobs 2] [--env ID ...] [--algo NAME ...] [--seeds 0 1 2]
+    python agents/train_pretrained.py [--jobs 2] [--env ID ...] [--entrant NAME ...] [--seeds 0 1 2]
 
-Each run is `agents/train.py --algo A --env ID --seed S --out runs/pretrained/ID/A/seedS` (the full run
-folder, with checkpoints and TensorBoard logs); when it finishes, what a policy needs and what reproduces it
-(config.yml, model.zip, vecnormalize.pkl, evaluations.npz, learning_curve.png, command.txt, train.log) is
-copied to agents/pretrained/ID/A/seedS/, replacing an earlier copy. `--jobs` runs that many trainings at
+An entrant (agents/runs.py's ENTRANTS) is an algorithm and its file in agents/hyperparams/ (which may put the
+env behind orbit_gym.wrappers). Each run is `agents/train.py --algo A --hyperparams agents/hyperparams/F
+--env ID --seed S --out runs/pretrained/ID/E/seedS` (the full run folder, with checkpoints and TensorBoard
+logs); when it finishes, what a policy needs and what reproduces it (config.yml, model.zip,
+vecnormalize.pkl, evaluations.npz, learning_curve.png, command.txt, train.log) is copied to
+agents/pretrained/ID/E/seedS/, replacing an earlier copy. A task an entrant's file has no entry for is
+skipped. `--jobs` runs that many trainings at
 once (each uses one core: the default 2 fills this machine). Runs already complete in --runs are not
 repeated. agents/benchmark.py then evaluates what is shipped. `--report` prints, from the shipped
 train.log files, the wall time and throughput of every run (a table for the README) and trains nothing.
@@ -23,7 +26,8 @@ from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from typing import Any
 
-from runs import ALGOS, CONFIG, MODEL, STATS, Parser, positive
+import yaml
+from runs import CONFIG, ENTRANTS, MODEL, STATS, Parser, positive
 
 from orbit_gym import ENV_IDS
 
@@ -36,7 +40,8 @@ KEEP = (CONFIG, MODEL, STATS, "evaluations.npz", "learning_curve.png", "command.
 def parse_args(argv: list[str] | None) -> Any:
     p = Parser(__doc__)
     p.add_argument("--env", action="append", choices=ENV_IDS, help="task ids (default: all)")
-    p.add_argument("--algo", action="append", choices=ALGOS, help="algorithms (default: all)")
+    p.add_argument("--entrant", "--algo", dest="entrant", action="append", choices=list(ENTRANTS),
+                   help="entrants (default: all)")  # fmt: skip
     p.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
     p.add_argument("--jobs", type=positive, default=2)
     p.add_argument("--runs", type=Path, default=Path("runs/pretrained"), help="where the full run folders go")
@@ -50,9 +55,9 @@ _SUMMARY = re.compile(r"summary: (?P<steps>[\d,]+) steps in (?P<wall>\d+) s \((?
 
 def report(shipped: Path) -> str:
     """Markdown: per (task, algorithm) the budget, wall time and fps of each shipped seed (from train.log)."""
-    lines = ["| task | algorithm | steps | wall time per seed [min] | fps per seed |", "|---|---|---|---|---|"]
+    lines = ["| task | entrant | steps | wall time per seed [min] | fps per seed |", "|---|---|---|---|---|"]
     for env_id in ENV_IDS:
-        for algo in ALGOS:
+        for algo in ENTRANTS:
             found = []
             for log in sorted((shipped / env_id / algo).glob("seed*/train.log")):
                 m = _SUMMARY.search(log.read_text())
@@ -65,15 +70,22 @@ def report(shipped: Path) -> str:
     return "\n".join(lines)
 
 
+def has_entry(entrant: str, env_id: str) -> bool:
+    """Whether the entrant's hyperparameter file has an entry for the task."""
+    return env_id in (yaml.safe_load((HERE / "hyperparams" / ENTRANTS[entrant][1]).read_text()) or {})
+
+
 def train_one(env_id: str, algo: str, seed: int, runs: Path, shipped: Path) -> str:
-    """Train one run (unless complete) and ship its slim copy; a line saying what happened."""
+    """Train one run of entrant `algo` (unless complete) and ship its slim copy; a line saying what happened."""
     out = runs / env_id / algo / f"seed{seed}"
+    what, file = ENTRANTS[algo]
     started = time.time()
     if not (out / MODEL).is_file():
         if out.exists():
             shutil.rmtree(out)  # an interrupted run: start it afresh, so the run is the default command's
         out.mkdir(parents=True)
-        cmd = [sys.executable, str(HERE / "train.py"), "--algo", algo, "--env", env_id, "--seed", str(seed)]
+        cmd = [sys.executable, str(HERE / "train.py"), "--algo", what, "--env", env_id, "--seed", str(seed)]
+        cmd += ["--hyperparams", str(HERE / "hyperparams" / file)]
         cmd += ["--out", str(out), "--no-progress-bar"]
         env = {**os.environ, "NUMBA_NUM_THREADS": "1"}
         with open(out.parent / f"seed{seed}.log", "w") as log:
@@ -99,7 +111,11 @@ def main(argv: list[str] | None = None) -> int:
         print(report(args.shipped))
         return 0
     jobs = [
-        (env_id, algo, seed) for algo in (args.algo or ALGOS) for env_id in (args.env or ENV_IDS) for seed in args.seeds
+        (env_id, entrant, seed)
+        for entrant in (args.entrant or ENTRANTS)
+        for env_id in (args.env or ENV_IDS)
+        if has_entry(entrant, env_id)
+        for seed in args.seeds
     ]
     with ThreadPoolExecutor(max_workers=args.jobs) as pool:
         futures = [pool.submit(train_one, *job, args.runs, args.shipped) for job in jobs]

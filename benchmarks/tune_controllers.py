@@ -6,9 +6,8 @@ training seeds (0..19) of each law's task at its defaults, ranked by mean return
 Budgets, 20 episodes of 10 days each per setting: SlotDeadband on SlotKeep-v0, gain x hysteresis, 3 x 3 = 9
 settings; KalmanFeedback on OrbitKeepRealistic-v0, rate noise x gain, 3 x 3 = 9; MPC on
 OrbitKeepRealistic-v0, horizon x propellant weight, 3 x 3 = 9; SlotMPC on SlotKeep-v0, horizon x sma
-weight, 3 x 3 = 9. (The RL budget beside it: none; the agents train once per seed with their zoo-format
-defaults, agents/hyperparams/.) The held-out seeds of benchmarks/headroom.py and agents/benchmark.py (1000
-on) are never used here.
+weight, 3 x 3 = 9. (The learning side's searches: benchmarks/tune_entrants.py.) The held-out seeds of
+benchmarks/headroom.py and agents/benchmark.py (1000 on) are never used here.
 """
 
 from __future__ import annotations

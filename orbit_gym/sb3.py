@@ -8,12 +8,14 @@
 Sub-env i is `gym.make(env_id)` seeded `seed + i`, as with SB3's
 `DummyVecEnv`, and gives what `DummyVecEnv` gives: float32 rewards, `dones`,
 `infos[i]["terminal_observation"]` and `infos[i]["TimeLimit.truncated"]`,
-automatic resets. stable-baselines3 is imported when this module is.
+automatic resets. `wrappers=[{"name": "history", "k": 4}, ...]` puts the sub-envs behind
+`orbit_gym.wrappers` (the same augmenters as `orbit_gym.wrappers.wrap` over a single env, tested in
+lock-step). stable-baselines3 is imported when this module is.
 """
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from typing import Any
 
 import gymnasium as gym
@@ -28,11 +30,28 @@ from orbit_gym.envs import vector_env_class
 class OrbitKeepSB3VecEnv(VecEnv):
     """SB3 VecEnv of `num_envs` satellites of task `env_id` (one kernel call a step); kwargs go to its vector env."""
 
-    def __init__(self, num_envs: int = 16, *, env_id: str = "OrbitKeep-v0", **kwargs: Any) -> None:
+    def __init__(
+        self,
+        num_envs: int = 16,
+        *,
+        env_id: str = "OrbitKeep-v0",
+        wrappers: Sequence[Mapping[str, Any]] | None = None,
+        **kwargs: Any,
+    ) -> None:
         kwargs.pop("autoreset_mode", None)
         self.env_id = env_id
         self.venv = vector_env_class(env_id)(num_envs, autoreset_mode=AutoresetMode.SAME_STEP, **kwargs)
-        super().__init__(num_envs, self.venv.single_observation_space, self.venv.single_action_space)
+        self.wrappers = [dict(w) for w in wrappers or []]
+        self._stepper: Any = self.venv
+        if self.wrappers:
+            from orbit_gym.wrappers import AugmentVector
+
+            try:
+                self._stepper = AugmentVector(self.venv, self.wrappers)
+            except ValueError:
+                self.venv.close()
+                raise
+        super().__init__(num_envs, self._stepper.single_observation_space, self._stepper.single_action_space)
         self.render_mode = self.venv.render_mode
         self._actions: np.ndarray | None = None
 
@@ -41,12 +60,12 @@ class OrbitKeepSB3VecEnv(VecEnv):
         seeds = list(self._seeds)
         options = [dict(o) if o else {} for o in self._options]
         if all(o == options[0] for o in options):
-            obs, infos = self.venv.reset(seed=seeds, options=options[0])
+            obs, infos = self._stepper.reset(seed=seeds, options=options[0])
         else:  # per-env options: reset the sub-envs one by one
             for i, opts in enumerate(options):
                 mask = np.zeros(self.num_envs, dtype=np.bool_)
                 mask[i] = True
-                obs, infos = self.venv.reset(seed=seeds, options={**opts, "reset_mask": mask})
+                obs, infos = self._stepper.reset(seed=seeds, options={**opts, "reset_mask": mask})
             infos = self.venv._infos(self.venv._all)
         self.reset_infos = _split(infos, self.num_envs, self.venv.task.info_keys)
         self._reset_seeds()
@@ -57,7 +76,7 @@ class OrbitKeepSB3VecEnv(VecEnv):
         self._actions = actions
 
     def step_wait(self) -> VecEnvStepReturn:
-        obs, rewards, terminated, truncated, infos = self.venv.step(self._actions)
+        obs, rewards, terminated, truncated, infos = self._stepper.step(self._actions)
         dones = terminated | truncated
         final_info = infos.get("final_info", {})
         keys = self.venv.task.info_keys

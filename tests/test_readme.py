@@ -94,3 +94,12 @@ def test_realistic_tasks_block_runs_and_prints_what_it_says() -> None:
         exec(compile(block, "README.md", "exec"), {})
     said = [line.split("# ", 1)[1].strip() for line in block.splitlines() if line.startswith("print(")]
     assert out.getvalue().splitlines() == said
+
+
+def test_wrappers_block_runs() -> None:
+    section = README.split("### Learning entrants: memory, the onboard filter, residual control\n", 1)[1]
+    block = re.findall(r"```python\n(.*?)```", section.split("\n### ", 1)[0], re.S)[0]
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        exec(compile(block, "README.md", "exec"), {})
+    assert f"# {out.getvalue().strip()}" in block  # the comment says what it prints

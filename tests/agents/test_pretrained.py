@@ -1,4 +1,4 @@
-"""The shipped policies (agents/pretrained/<env id>/<algo>/seed<k>/) are what the README publishes."""
+"""The shipped policies (agents/pretrained/<env id>/<entrant>/seed<k>/) are what the README publishes."""
 
 import json
 import sys
@@ -11,7 +11,7 @@ from orbit_gym import ENV_IDS
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "agents"))
 from evaluate import load_policy, run_episodes
-from runs import ALGOS
+from runs import ENTRANTS
 
 pytest.importorskip("stable_baselines3")
 ROOT = Path(__file__).resolve().parents[2]
@@ -22,14 +22,22 @@ RUNS = sorted(PRETRAINED.glob("*/*/seed*"))
 EPISODES = 10  # the first ten of the published held-out episodes
 
 
-def test_every_task_and_algorithm_ships_three_training_seeds() -> None:
+def test_every_task_and_entrant_ships_three_training_seeds_that_say_what_they_use() -> None:
+    import yaml
+    from train_pretrained import has_entry
+
     for env_id in ENV_IDS:
-        for algo in ALGOS:
-            seeds = sorted(p.name for p in (PRETRAINED / env_id / algo).glob("seed*"))
-            assert seeds == ["seed0", "seed1", "seed2"], (env_id, algo)
+        for entrant in ENTRANTS:
+            if not has_entry(entrant, env_id):
+                continue
+            seeds = sorted(p.name for p in (PRETRAINED / env_id / entrant).glob("seed*"))
+            assert seeds == ["seed0", "seed1", "seed2"], (env_id, entrant)
             for seed in seeds:
                 for name in ("model.zip", "vecnormalize.pkl", "config.yml", "command.txt", "evaluations.npz"):
-                    assert (PRETRAINED / env_id / algo / seed / name).is_file(), (env_id, algo, seed, name)
+                    assert (PRETRAINED / env_id / entrant / seed / name).is_file(), (env_id, entrant, seed, name)
+                config = yaml.safe_load((PRETRAINED / env_id / entrant / seed / "config.yml").read_text())
+                assert set(config["uses"]) <= {"history", "recurrent", "filter", "planner", "demonstrations"}
+                assert ("recurrent" in config["uses"]) == (config["algo"] == "recurrent_ppo"), (env_id, entrant)
 
 
 def test_the_readme_publishes_the_benchmark_table() -> None:

@@ -8,6 +8,7 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 pytest.importorskip("stable_baselines3")
@@ -345,7 +346,54 @@ def tiny_runs(tmp_path_factory: pytest.TempPathFactory) -> Path:
         assert f"algo: {algo}" in (out / "config.yml").read_text()
         assert (out / "model.zip").is_file() and (out / "vecnormalize.pkl").is_file()
         assert list((out / "checkpoints").glob(f"{algo}_*_steps.zip")), algo
+    for entrant in ("history_ppo", "kalman_ppo", "residual_ppo"):  # PPO behind orbit_gym.wrappers
+        out = root / "SlotKeep-v0" / entrant / "seed0"
+        hyperparams = ROOT / "agents" / "hyperparams" / f"{entrant}.yml"
+        done = _run([*TRAIN, "--algo", "ppo", "--hyperparams", str(hyperparams), "--env", "SlotKeep-v0", "--out",
+                     str(out), "--total-timesteps", "2048", *SMALL])  # fmt: skip
+        assert done.returncode == 0, (entrant, done.stderr)
     return root
+
+
+@pytest.mark.slow
+def test_a_wrapped_entrant_records_what_it_uses_and_evaluates_behind_its_wrappers(
+    tiny_runs: Path, tmp_path: Path
+) -> None:
+    import yaml
+
+    expected = {"history_ppo": ["history"], "kalman_ppo": ["filter"], "residual_ppo": ["planner"], "ppo": [],
+                "recurrent_ppo": ["recurrent"], "sac": []}  # fmt: skip
+    for entrant, uses in expected.items():
+        config = yaml.safe_load((tiny_runs / "SlotKeep-v0" / entrant / "seed0" / "config.yml").read_text())
+        assert config["uses"] == uses, entrant
+    residual = yaml.safe_load((tiny_runs / "SlotKeep-v0" / "residual_ppo" / "seed0" / "config.yml").read_text())
+    assert [(w["name"], w["law"]) for w in residual["wrappers"]] == [("residual", "slot_mpc")]
+    out = tmp_path / "eval"
+    runs = [str(tiny_runs / "SlotKeep-v0" / e / "seed0") for e in ("history_ppo", "kalman_ppo", "residual_ppo")]
+    done = _run([*EVALUATE, *[a for r in runs for a in ("--policy", r)], "--episodes", "2", "--out", str(out)])
+    assert done.returncode == 0, done.stderr
+    report = json.loads((out / "metrics.json").read_text())
+    assert set(report["policies"]) == {"history_ppo-seed0", "kalman_ppo-seed0", "residual_ppo-seed0"}
+
+
+@pytest.mark.slow
+def test_benchmark_under_a_shift_reports_each_policys_loss(tiny_runs: Path, tmp_path: Path) -> None:
+    out = tmp_path / "bench"
+    done = _run([*BENCHMARK, "--quick", "--env", "SlotKeep-v0", "--pretrained", str(tiny_runs), "--shift",
+                 "dense_air", "--shift", "frequent_outages", "--out", str(out)])  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    task = json.loads((out / "results.json").read_text())["tasks"]["SlotKeep-v0"]
+    assert set(task["shifts"]) == {"dense_air", "frequent_outages"}
+    assert task["shifts"]["dense_air"]["env_kwargs"]["density_scale_range"] == [1.25, 1.6]
+    for shift in task["shifts"].values():
+        assert set(shift["policies"]) == set(task["policies"])
+        for name, row in shift["policies"].items():
+            low, high = row["loss_ci95"]
+            assert low <= row["loss_mean"] <= high, name
+            nominal = np.mean(task["policies"][name]["returns"], axis=0).mean()
+            assert abs(nominal - row["return_mean"] - row["loss_mean"]) < 1e-6 * max(1.0, abs(nominal)), name
+    text = (out / "results.md").read_text()
+    assert "### SlotKeep-v0 under shift" in text and "| residual_ppo | planner |" in text
 
 
 @pytest.mark.slow
@@ -369,7 +417,8 @@ def test_benchmark_quick_writes_every_metric(tiny_runs: Path, tmp_path: Path) ->
     assert done.returncode == 0, done.stderr
     results = json.loads((out / "results.json").read_text())
     task = results["tasks"]["SlotKeep-v0"]
-    assert set(task["policies"]) == {"noop", "slot_deadband", "slot_mpc", "ppo", "recurrent_ppo", "sac"}
+    assert set(task["policies"]) == {"noop", "slot_deadband", "slot_mpc", "ppo", "recurrent_ppo", "sac",
+                                     "history_ppo", "kalman_ppo", "residual_ppo"}  # fmt: skip
     assert task["best_classical"] in ("slot_deadband", "slot_mpc")
     for name, row in task["policies"].items():
         for key in ("return_iqm", "return_mean", "time_in_band", "time_in_window", "rms_sma_error_m",
@@ -383,7 +432,7 @@ def test_benchmark_quick_writes_every_metric(tiny_runs: Path, tmp_path: Path) ->
     assert math.isfinite(task["optimum_mean"]) and task["scenario_spread"]["mean_density_kg_m3"]["min"] > 0
     for f in results["files"]:
         assert (out / f).stat().st_size > 1000, f
-    assert "| slot_mpc | 1 |" in (out / "results.md").read_text()
+    assert "| slot_mpc | classical | 1 |" in (out / "results.md").read_text()
 
 
 def test_benchmark_refuses_bad_input(tmp_path: Path) -> None:
@@ -391,6 +440,8 @@ def test_benchmark_refuses_bad_input(tmp_path: Path) -> None:
         (["--seed", "5"], "--seed: 5 overlaps the training and tuning seeds"),
         (["--pretrained", str(tmp_path / "none")], "is not a folder"),
         (["--episodes", "0"], "--episodes: must be an integer >= 1"),
+        (["--shift", "storm"], "--shift: 'storm' is not one of dense_air"),
+        (["--shift", "dense_air", "--env", "OrbitKeep-v0"], "--shift: the shifts change the realistic tasks only"),
     ):
         done = _run([*BENCHMARK, *args, "--out", str(tmp_path / "b")])
         assert done.returncode == 2 and message in done.stderr, done.stderr
@@ -402,10 +453,10 @@ def test_train_pretrained_reports_the_shipped_runs() -> None:
     done = _run([sys.executable, str(ROOT / "agents" / "train_pretrained.py"), "--report"])
     assert done.returncode == 0, done.stderr
     rows = [line for line in done.stdout.splitlines() if line.startswith("| ") and "steps" not in line]
-    assert len(rows) == 9  # every (task, algorithm), each with its three seeds' wall time and fps
+    assert len(rows) == 15  # every (task, entrant), each with its three seeds' wall time and fps
     for row in rows:
         walls = [float(w) for w in row.split("|")[4].split(",")]
-        assert len(walls) == 3 and max(walls) <= 30.0  # the bar: every default run within 30 min here
+        assert len(walls) == 3 and max(walls) <= 60.0  # the bar: every shipped run within 60 min here
 
 
 def _has_ray() -> bool:

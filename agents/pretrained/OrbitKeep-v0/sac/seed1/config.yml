@@ -2,6 +2,7 @@ algo: sac
 env_id: OrbitKeep-v0
 seed: 1
 env_kwargs: {}
+uses: []
 hyperparams:
   n_envs: 8
   n_timesteps: 250000

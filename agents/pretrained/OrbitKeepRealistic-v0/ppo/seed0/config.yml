@@ -2,6 +2,7 @@ algo: ppo
 env_id: OrbitKeepRealistic-v0
 seed: 0
 env_kwargs: {}
+uses: []
 hyperparams:
   n_envs: 16
   n_timesteps: 2002944

@@ -2,6 +2,8 @@ algo: recurrent_ppo
 env_id: OrbitKeepRealistic-v0
 seed: 0
 env_kwargs: {}
+uses:
+- recurrent
 hyperparams:
   n_envs: 16
   n_timesteps: 802816

@@ -2,6 +2,8 @@ algo: recurrent_ppo
 env_id: SlotKeep-v0
 seed: 1
 env_kwargs: {}
+uses:
+- recurrent
 hyperparams:
   n_envs: 16
   n_timesteps: 802816

@@ -1,0 +1,50 @@
+# PPO on the last k observations (orbit_gym.wrappers.History): end-to-end with memory, no filter, planner or
+# demonstrations inside. Values (k among them): Optuna TPE, 8 trials x 1M steps on training seeds per task,
+# ranked on 20 tuning episodes (seeds 100-119): benchmarks/tune_entrants.py (README "Tuning budgets").
+# Used by agents/train.py --algo ppo --hyperparams agents/hyperparams/history_ppo.yml (this file's
+# `wrappers` key is orbit_gym's, not rl-baselines3-zoo's).
+OrbitKeepRealistic-v0:
+  wrappers:
+    - {name: history, k: 8}
+  n_envs: 16
+  n_timesteps: 1000000
+  policy: MlpPolicy
+  normalize: true
+  n_steps: 256
+  batch_size: 512
+  n_epochs: 5
+  gamma: 0.99
+  gae_lambda: 0.95
+  learning_rate: 0.000125
+  clip_range: 0.2
+  ent_coef: 0.0
+  vf_coef: 0.5
+  max_grad_norm: 0.5
+  policy_kwargs:
+    log_std_init: -1.81
+    net_arch:
+      pi: [128, 128]
+      vf: [128, 128]
+
+SlotKeep-v0:
+  wrappers:
+    - {name: history, k: 4}
+  n_envs: 16
+  n_timesteps: 1000000
+  policy: MlpPolicy
+  normalize: true
+  n_steps: 256
+  batch_size: 512
+  n_epochs: 10
+  gamma: 0.98
+  gae_lambda: 0.95
+  learning_rate: 0.000289
+  clip_range: 0.2
+  ent_coef: 0.0
+  vf_coef: 0.5
+  max_grad_norm: 0.5
+  policy_kwargs:
+    log_std_init: -1.37
+    net_arch:
+      pi: [64, 64]
+      vf: [64, 64]
