@@ -231,8 +231,9 @@ def shift_markdown(env_id: str, task: dict[str, Any]) -> str:
     lines = [
         f"### {env_id} under shift",
         "",
-        "Mean return on the same held-out episodes under each shift, and the loss against the nominal run "
-        "(nominal minus shifted, paired per episode, mean [95 % CI]); lower loss is more robust.",
+        "Mean return on the same held-out episodes under each shift, and in brackets its change against the "
+        "nominal run (shifted minus nominal, paired per episode: mean [95 % CI]); the smaller the loss, the more "
+        "robust.",
         "",
         "| policy | uses | nominal | " + " | ".join(names) + " |",
         "|---|---|---|" + "---|" * len(names),
@@ -244,7 +245,7 @@ def shift_markdown(env_id: str, task: dict[str, Any]) -> str:
         for shift in names:
             c = task["shifts"][shift]["policies"][name]
             lo, hi = c["loss_ci95"]
-            cells.append(f"{c['return_mean']:.1f} (−{c['loss_mean']:.1f} [{lo:.1f}, {hi:.1f}])")
+            cells.append(f"{c['return_mean']:.1f} ({-c['loss_mean']:+.1f} [{-hi:+.1f}, {-lo:+.1f}])")
         uses = ", ".join(row["uses"]) or ("—" if row["kind"] == "trained" else "classical")
         lines.append(f"| {name} | {uses} | {row['return_mean']:.1f} | " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
