@@ -110,7 +110,10 @@ def benchmark_section(env_id: str) -> str:
     """The task's section of the published benchmark (agents/pretrained/benchmark/results.md)."""
     text = BENCHMARK.read_text()
     match = re.search(rf"^#+ {re.escape(env_id)}\n(.*?)(?=^#+ |\Z)", text, flags=re.M | re.S)
-    return match.group(1).strip() if match else "(not in the published benchmark)"
+    if match is None:
+        return "(not in the published benchmark)"
+    shift = re.search(rf"^#+ {re.escape(env_id)} under shift\n(.*?)(?=^#+ |\Z)", text, flags=re.M | re.S)
+    return match.group(1).strip() + ("" if shift is None else "\n\n### Under shift\n\n" + shift.group(1).strip())
 
 
 def task_page(env_id: str, target: str, controller: str) -> str:
