@@ -206,6 +206,8 @@ def check_wrappers(specs: Any, env_id: str) -> list[dict[str, Any]]:
 
     if not isinstance(specs, list):
         raise UserError(f"--hyperparams: wrappers must be a list of {{name: ..., ...}} entries (got {specs!r})")
+    if not specs:
+        return []
     space = vector_env_class(env_id)(1).single_observation_space
     try:
         augmenter(specs, space, env_id)  # type: ignore[arg-type]
