@@ -5,10 +5,11 @@
     python agents/benchmark.py --shift dense_air --shift noisy_navigation --out DIR  # robustness (--shift list)
 
 For each task (`--env`, repeatable; default all): the classical controllers that read its observation, and
-every trained policy in `--pretrained` (default agents/pretrained/<env id>/<algo>/seed<k>/, made by
-agents/train_pretrained.py), run on the same `--episodes` held-out scenarios (seed `--seed` + k; the
-training runs use seeds 0-2 and their evaluations 10,000 on, the controllers' tuning 0-19). Per task and
-policy it reports:
+every trained entrant in `--pretrained` (default agents/pretrained/<env id>/<entrant>/seed<k>/, made by
+agents/train_pretrained.py; each behind its run's wrappers), run on the same `--episodes` held-out scenarios
+(seed `--seed` + k; the training runs use seeds 0-2 and their evaluations 10,000 on, the controllers'
+tuning 0-19, the entrants' tuning 100-119). Per task and policy it reports what the policy uses (its
+config.yml's `uses`) and:
 
 - return: interquartile mean (IQM) with a 95 % stratified-bootstrap confidence interval (rliable; Agarwal
   et al., "Deep RL at the edge of the statistical precipice", NeurIPS 2021), over the pooled episodes of
