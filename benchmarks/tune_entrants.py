@@ -36,7 +36,7 @@ TUNING_SEED = 100
 """tuning episode k starts from the scenario of seed 100 + k"""
 
 
-def sample(trial: Any, entrant: str, entry: dict[str, Any]) -> dict[str, Any]:
+def sample(trial: Any, entry: dict[str, Any]) -> dict[str, Any]:
     """The entrant's hyperparameter entry with the trial's values."""
     hp = json.loads(json.dumps(entry))  # a deep copy
     hp["learning_rate"] = trial.suggest_float("learning_rate", 1e-4, 1e-3, log=True)
@@ -55,7 +55,7 @@ def sample(trial: Any, entrant: str, entry: dict[str, Any]) -> dict[str, Any]:
 
 def run_trial(trial: Any, args: Any, folder: Path) -> float:
     algo, file = ENTRANTS[args.entrant]
-    hp = sample(trial, args.entrant, load_hyperparams(ROOT / "agents" / "hyperparams" / file, args.env))
+    hp = sample(trial, load_hyperparams(ROOT / "agents" / "hyperparams" / file, args.env))
     out = folder / f"trial{trial.number}"
     out.mkdir(parents=True, exist_ok=True)
     (out / "hyperparams.yml").write_text(yaml.safe_dump({args.env: hp}, sort_keys=False))

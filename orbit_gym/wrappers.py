@@ -31,7 +31,7 @@ from gymnasium.vector import AutoresetMode, VectorEnv, VectorWrapper
 from numpy.typing import NDArray
 
 from orbit_gym.controllers import CONTROLLERS, MPC, SlotMPC
-from orbit_gym.controllers.estimation import filter_start, filter_update
+from orbit_gym.controllers.estimation import FILTER_COLUMNS, filter_start, filter_update
 from orbit_gym.envs.tasks import band, slot
 
 Rows = NDArray[np.int64] | slice
@@ -151,13 +151,13 @@ class KalmanAugmenter(Augmenter):
         return self._space
 
     def _allocate(self, n: int) -> None:
-        self._s = np.zeros((n, 6))
+        self._s = np.zeros((n, FILTER_COLUMNS))
 
     def _step(self, obs: NDArray[np.float32], starts: NDArray[np.bool_], rows: Rows) -> NDArray[np.float32]:
         s = self._s[rows]
         sma = obs[:, self.sma_entry]
         filter_update(s, sma, obs[:, self.thrust_entry], self.band_per_step, self.sigma, self.rate_noise)
-        fresh = filter_start(sma, self.sigma, 6)
+        fresh = filter_start(sma, self.sigma, FILTER_COLUMNS)
         s = np.where(starts[:, None], fresh, s)
         self._s[rows] = s
         est = np.stack([s[:, 0], s[:, 1], np.sqrt(s[:, 2]), np.sqrt(s[:, 4])], axis=1) * self.SCALE
@@ -192,7 +192,7 @@ class ResidualAugmenter(Augmenter):
             raise ValueError(f"scale: must be in (0, 2] (got {scale!r})")
         super().__init__(observation_space)
         self.law = CONTROLLERS[law]()
-        self.law_name, self.scale, self.plan_entries = law, float(scale), int(plan_entries)
+        self.scale, self.plan_entries = float(scale), int(plan_entries)
         self._planner = isinstance(self.law, MPC)
         extra = 5 if self._planner else 1
         low, high = observation_space.low, observation_space.high
@@ -221,7 +221,7 @@ class ResidualAugmenter(Augmenter):
         extra = [base[:, 1:2]]
         if self._planner:
             s = np.asarray(state)
-            plan = s[:, 6 : 6 + self.plan_entries].mean(axis=1, keepdims=True)
+            plan = s[:, FILTER_COLUMNS : FILTER_COLUMNS + self.plan_entries].mean(axis=1, keepdims=True)
             extra += [s[:, 0:1], 10.0 * s[:, 1:2], np.sqrt(s[:, 2:3]), plan]
         return np.concatenate([obs, *(np.asarray(x, dtype=np.float32) for x in extra)], axis=1)
 
