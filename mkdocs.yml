@@ -45,6 +45,9 @@ nav:
       - OrbitKeep-v0: tasks/OrbitKeep-v0.md
       - OrbitKeepRealistic-v0: tasks/OrbitKeepRealistic-v0.md
       - SlotKeep-v0: tasks/SlotKeep-v0.md
+      - OrbitKeepRealistic-v1: tasks/OrbitKeepRealistic-v1.md
+      - SlotKeep-v1: tasks/SlotKeep-v1.md
+      - Storms as they happen: tasks/storms.md
   - Physics: physics.md
   - Agents: agents.md
   - Performance: performance.md

@@ -93,7 +93,7 @@ SHIFTS: dict[str, tuple[dict[str, Any], str]] = {
     ),
 }
 """--shift NAME: (env kwargs laid over every policy's env, what it means); the realistic tasks' kwargs"""
-SHIFT_TASKS = ("OrbitKeepRealistic-v0", "SlotKeep-v0")
+SHIFT_TASKS = ("OrbitKeepRealistic-v0", "SlotKeep-v0", "OrbitKeepRealistic-v1", "SlotKeep-v1")
 """the tasks whose scenario the shifts change (OrbitKeep-v0 has no navigation error, outages or thruster errors)"""
 
 

@@ -222,6 +222,15 @@ def choose_env(given: str | None, policies: list[Policy]) -> str:
     return env_id
 
 
+def _daily(step_rewards: np.ndarray, per_day: int) -> np.ndarray:
+    """(episodes, days): the rewards of each UTC day of the episodes (episodes start at UTC midnight)."""
+    steps, episodes = step_rewards.shape
+    days = -(-steps // max(per_day, 1))
+    padded = np.zeros((days * max(per_day, 1), episodes))
+    padded[:steps] = step_rewards
+    return padded.reshape(days, -1, episodes).sum(axis=1).T
+
+
 def run_episodes(
     policy: Policy,
     episodes: int,
@@ -251,10 +260,13 @@ def run_episodes(
     propellant0 = info["propellant_kg"].copy()
     propellant = propellant0.copy()
     ended_early = np.zeros(episodes, dtype=bool)
+    step_rewards = np.zeros((steps, episodes))
+    start_s = env.episode_epochs
     ran = steps
     for t in range(steps):
         obs, rewards, terminated, truncated, info = env.step(policy.act(obs))
-        returns += np.where(alive, rewards, 0.0)
+        step_rewards[t] = np.where(alive, rewards, 0.0)
+        returns += step_rewards[t]
         errors[t] = np.where(alive, info["sma_error_m"], np.nan)
         if slot_task:
             slot_errors[t] = np.where(alive, info["slot_error_m"], np.nan)
@@ -294,6 +306,8 @@ def run_episodes(
         "ended_early": ended_early.tolist(),
         "return_bound": bound.tolist(),
         "steps": np.sum(~np.isnan(errors), axis=0).tolist(),
+        "start_s": start_s.tolist(),
+        "daily_return": _daily(step_rewards, round(86400.0 / cfg.decision_interval_s)).tolist(),
         **{f"sum_{k}": v.tolist() for k, v in rewards_sum.items()},
     }
     if "density_kg_m3" in info:

@@ -48,6 +48,9 @@ ENTRANTS: dict[str, tuple[str, str]] = {
 }
 """the benchmark's learning entrants: name -> (algorithm, its hyperparameter file in agents/hyperparams/); an
 entrant's wrappers (orbit_gym.wrappers) are in its file, its shipped runs in pretrained/<env id>/<name>/"""
+TO_TRAIN = ("OrbitKeepRealistic-v1", "SlotKeep-v1")
+"""tasks whose hyperparameter entries exist but whose learning runs are not trained and shipped yet (the
+-v1 tasks, new: the learning issue trains them); train_pretrained.py takes them only when named with --env"""
 RUN_FILES = (CONFIG, MODEL, STATS, BEST, BEST_STATS, "evaluations.npz", "command.txt", RLLIB_CHECKPOINT, PROGRESS)
 _CHECKPOINT = re.compile(r"(?P<prefix>.+)_(?P<steps>\d+)_steps\.zip")
 

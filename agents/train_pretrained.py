@@ -27,7 +27,7 @@ from pathlib import Path
 from typing import Any
 
 import yaml
-from runs import CONFIG, ENTRANTS, MODEL, STATS, Parser, positive
+from runs import CONFIG, ENTRANTS, MODEL, STATS, TO_TRAIN, Parser, positive
 
 from orbit_gym import ENV_IDS
 
@@ -39,7 +39,9 @@ KEEP = (CONFIG, MODEL, STATS, "evaluations.npz", "learning_curve.png", "command.
 
 def parse_args(argv: list[str] | None) -> Any:
     p = Parser(__doc__)
-    p.add_argument("--env", action="append", choices=ENV_IDS, help="task ids (default: all)")
+    p.add_argument(
+        "--env", action="append", choices=ENV_IDS, help="task ids (default: all but runs.TO_TRAIN, the -v1 tasks)"
+    )
     p.add_argument("--entrant", "--algo", dest="entrant", action="append", choices=list(ENTRANTS),
                    help="entrants (default: all)")  # fmt: skip
     p.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
@@ -113,7 +115,7 @@ def main(argv: list[str] | None = None) -> int:
     jobs = [
         (env_id, entrant, seed)
         for entrant in (args.entrant or ENTRANTS)
-        for env_id in (args.env or ENV_IDS)
+        for env_id in (args.env or [e for e in ENV_IDS if e not in TO_TRAIN])
         if has_entry(entrant, env_id)
         for seed in args.seeds
     ]

@@ -106,6 +106,7 @@ def main() -> None:
         print(f"| {name} | {' | '.join(cells)} |")
     print("\n(bar: <= 1 mm/day against itself at half the step)")
     density_costs(rounds)
+    row_costs(rounds)
 
 
 @njit(cache=True)
@@ -144,7 +145,7 @@ def density_costs(rounds: int) -> None:
         table.append((time.perf_counter() - t) / n * 1e9)
     line = f"| NRLMSIS table kernel | {statistics.median(msis):.0f} ns (min {min(msis):.0f}) |"
     print("\n| density evaluation | per point |\n|---|---|")
-    print(line + " bar: <= 150 ns")
+    print(line + " bar: <= 150 ns (the same kernel in every mode: the mode is in the rows)")
     print(f"| Vallado layer table | {statistics.median(table):.0f} ns |")
     try:
         import pymsis
@@ -156,6 +157,24 @@ def density_costs(rounds: int) -> None:
     t = time.perf_counter()
     pymsis.calculate(*args, np.full(m, 150.0), np.full(m, 150.0), np.full((m, 7), 15.0))
     print(f"| pymsis (NRLMSIS 2.1, batched) | {(time.perf_counter() - t) / m * 1e9:.0f} ns |")
+
+
+def row_costs(rounds: int) -> None:
+    """The hourly coefficient rows of each mode (storm time has 174 temporal functions, daily 156), interleaved."""
+    t0 = seconds_since_j2000(EPOCH)
+    times = t0 + 3600.0 * np.arange(24 * 30)
+    tables = {mode: NRLMSISTable(mode=mode) for mode in ("interpolated", "daily", "storm")}
+    for table in tables.values():
+        table.coefficient_rows(times[:2], before=True)
+    costs: dict[str, list[float]] = {mode: [] for mode in tables}
+    for _ in range(rounds):
+        for mode, table in tables.items():
+            t = time.perf_counter()
+            table.coefficient_rows(times, before=True)
+            costs[mode].append((time.perf_counter() - t) / times.size * 1e6)
+    print("\n| NRLMSIS mode | one hourly row (indices + contraction) |\n|---|---|")
+    for mode, c in costs.items():
+        print(f"| {mode} | {statistics.median(c):.1f} us (min {min(c):.1f}) |")
 
 
 if __name__ == "__main__":

@@ -32,6 +32,8 @@ TASKS = {  # env id -> (its class, the controller that flies its GIF)
     "OrbitKeep-v0": ("orbit_gym.envs.orbit_keep:OrbitKeepEnv", "mpc"),
     "OrbitKeepRealistic-v0": ("orbit_gym.envs.realistic:OrbitKeepRealisticEnv", "mpc"),
     "SlotKeep-v0": ("orbit_gym.envs.slot_keep:SlotKeepEnv", "slot_mpc"),
+    "OrbitKeepRealistic-v1": ("orbit_gym.envs.realistic:OrbitKeepRealisticV1Env", "mpc"),
+    "SlotKeep-v1": ("orbit_gym.envs.slot_keep:SlotKeepV1Env", "slot_mpc"),
 }
 GIF_FRAMES = 48
 _work = Path(tempfile.mkdtemp(prefix="orbit_gym_docs_"))

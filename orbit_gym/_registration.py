@@ -25,6 +25,8 @@ _ENTRY_POINTS = {
     "OrbitKeep-v0": ("orbit_keep:OrbitKeepEnv", "orbit_keep_vector:OrbitKeepVectorEnv"),
     "OrbitKeepRealistic-v0": ("realistic:OrbitKeepRealisticEnv", "realistic:OrbitKeepRealisticVectorEnv"),
     "SlotKeep-v0": ("slot_keep:SlotKeepEnv", "slot_keep:SlotKeepVectorEnv"),
+    "OrbitKeepRealistic-v1": ("realistic:OrbitKeepRealisticV1Env", "realistic:OrbitKeepRealisticV1VectorEnv"),
+    "SlotKeep-v1": ("slot_keep:SlotKeepV1Env", "slot_keep:SlotKeepV1VectorEnv"),
 }
 ENV_IDS = tuple(_ENTRY_POINTS)
 """every registered task id"""

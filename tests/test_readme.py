@@ -5,6 +5,8 @@ import io
 import re
 from pathlib import Path
 
+import pytest
+
 ROOT = Path(__file__).resolve().parents[1]
 README = (ROOT / "README.md").read_text()
 
@@ -81,13 +83,14 @@ def test_atmosphere_block_runs() -> None:
     with contextlib.redirect_stdout(out):
         exec(compile(block, "README.md", "exec"), {})
     printed = out.getvalue()
-    for value in ("5.91e-12", "1.29e-11", "5.94e-13", ": 926 m", ": 59 m"):
+    for value in ("5.99e-12", "1.36e-11", "5.95e-13", ": 917 m", ": 59 m"):
         assert value in printed, value  # the comments say what it prints
-    assert "5.91e-12, then 1.29e-11" in block and "# 5.94e-13" in block and "# 926, 59" in block
+    assert "5.99e-12, then 1.36e-11" in block and "# 5.95e-13" in block and "# 917, 59" in block
 
 
-def test_realistic_tasks_block_runs_and_prints_what_it_says() -> None:
-    section = README.split("## The realistic tasks", 1)[1].split("\n## ", 1)[0]
+@pytest.mark.parametrize("heading", ["## The realistic tasks", "### Storms as they happen: the -v1 tasks"])
+def test_realistic_tasks_blocks_run_and_print_what_they_say(heading: str) -> None:
+    section = README.split(heading, 1)[1].split("\n### ", 1)[0].split("\n## ", 1)[0]
     (block,) = re.findall(r"```python\n(.*?)```", section, re.S)
     out = io.StringIO()
     with contextlib.redirect_stdout(out):

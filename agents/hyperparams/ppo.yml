@@ -24,10 +24,15 @@ OrbitKeep-v0: &orbit_keep
 
 # The realistic tasks take OrbitKeep-v0's settings (YAML merge keys; no tuning of their own) with a
 # larger budget: 2 M steps, ~6 min here.
-OrbitKeepRealistic-v0:
+OrbitKeepRealistic-v0: &realistic_v0
   <<: *orbit_keep
   n_timesteps: 2000000
 
-SlotKeep-v0:
+SlotKeep-v0: &slot_v0
   <<: *orbit_keep
   n_timesteps: 2000000
+
+# The -v1 tasks (storms as they happen): -v0's values until a search on -v1; not trained or shipped yet
+# (runs.TO_TRAIN), `agents/train.py --env OrbitKeepRealistic-v1` trains one.
+OrbitKeepRealistic-v1: *realistic_v0
+SlotKeep-v1: *slot_v0

@@ -5,7 +5,7 @@
 # 20 tuning episodes (seeds 100-119): benchmarks/tune_entrants.py (README "Tuning budgets").
 # Used by agents/train.py --algo ppo --hyperparams agents/hyperparams/residual_ppo.yml (this file's
 # `wrappers` key is orbit_gym's, not rl-baselines3-zoo's).
-OrbitKeepRealistic-v0:
+OrbitKeepRealistic-v0: &realistic_v0
   wrappers:
     - {name: residual, law: mpc, scale: 0.2}
   n_envs: 16
@@ -28,7 +28,7 @@ OrbitKeepRealistic-v0:
       pi: [128, 128]
       vf: [128, 128]
 
-SlotKeep-v0:
+SlotKeep-v0: &slot_v0
   wrappers:
     - {name: residual, law: slot_mpc, scale: 0.5}
   n_envs: 16
@@ -50,3 +50,8 @@ SlotKeep-v0:
     net_arch:
       pi: [64, 64]
       vf: [64, 64]
+
+# The -v1 tasks (storms as they happen): -v0's values until a search on -v1; not trained or shipped yet
+# (runs.TO_TRAIN), `agents/train.py --env OrbitKeepRealistic-v1` trains one.
+OrbitKeepRealistic-v1: *realistic_v0
+SlotKeep-v1: *slot_v0

@@ -19,8 +19,13 @@ OrbitKeep-v0: &orbit_keep
     log_std_init: -2.0
     net_arch: [64, 64]
 
-OrbitKeepRealistic-v0:
+OrbitKeepRealistic-v0: &realistic_v0
   <<: *orbit_keep
 
-SlotKeep-v0:
+SlotKeep-v0: &slot_v0
   <<: *orbit_keep
+
+# The -v1 tasks (storms as they happen): -v0's values until a search on -v1; not trained or shipped yet
+# (runs.TO_TRAIN), `agents/train.py --env OrbitKeepRealistic-v1` trains one.
+OrbitKeepRealistic-v1: *realistic_v0
+SlotKeep-v1: *slot_v0

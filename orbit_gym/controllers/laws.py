@@ -28,7 +28,7 @@ class Controller:
 
     obs_size = band.N_OBS
     """the observation entries the law reads (the task's first ones)"""
-    tasks: tuple[str, ...] = ("OrbitKeep-v0", "OrbitKeepRealistic-v0")
+    tasks: tuple[str, ...] = ("OrbitKeep-v0", "OrbitKeepRealistic-v0", "OrbitKeepRealistic-v1")
     """the task ids whose observation the law reads"""
 
     def command(self, obs: NDArray[np.float32]) -> NDArray[np.float32]:
@@ -65,7 +65,7 @@ class NoOp(Controller):
     """Never thrusts: what drag does alone."""
 
     obs_size = 1
-    tasks = ("OrbitKeep-v0", "OrbitKeepRealistic-v0", "SlotKeep-v0")
+    tasks = ("OrbitKeep-v0", "OrbitKeepRealistic-v0", "SlotKeep-v0", "OrbitKeepRealistic-v1", "SlotKeep-v1")
 
     def command(self, obs: NDArray[np.float32]) -> NDArray[np.float32]:
         return np.zeros((obs.shape[0], 3), dtype=np.float32)
@@ -154,7 +154,7 @@ class SlotDeadband(Controller):
     """the sma goal is held within +-max_offset [band]"""
 
     obs_size = slot.N_OBS
-    tasks = ("SlotKeep-v0",)
+    tasks = ("SlotKeep-v0", "SlotKeep-v1")
 
     def command(self, obs: NDArray[np.float32]) -> NDArray[np.float32]:
         goal = np.clip(self.slot_gain * obs[:, slot.O_SLOT], -self.max_offset, self.max_offset)

@@ -19,6 +19,15 @@ step; only u_0 is applied (receding horizon: Rawlings, Mayne & Diehl,
 *Model Predictive Control*, 2nd ed., 2017, Ch. 1-2), through the pulse
 modulator when the thruster has a minimum throttle. The plan and the filter
 go through SB3's `state` argument of `predict`.
+
+With the forecast of the -v1 tasks in the observation, drag's change over
+the horizon follows it: the rate r of step k is r m_k with
+m_k = exp(gamma (g(A_k) - g(A_0))), A_k the forecast daily Ap of the UTC day
+step k falls in (episodes start at UTC midnight), A_0 today's, and
+g(A) = 0.2 ln(1 + A / 20) the orbit-averaged response of NRLMSIS 2.1's
+ln density to a steady ap at 300 km (F10.7 180: +0.16 at Ap 30, +0.31 at
+100, +0.49 at 200 over Ap 4; fitted to within 0.03); gamma =
+`forecast_gain` (1: the model's own response).
 """
 
 from __future__ import annotations
@@ -75,20 +84,45 @@ class MPC(Controller):
     """assumed length of an announced outage [steps]: 5 h, the mean of 2-8 h"""
     iterations: int = 60
     """FISTA iterations per decision [-]"""
+    forecast_gain: float = 1.0
+    """gamma: how strongly the forecast Ap moves the predicted drag (0: ignore the forecast) [-]"""
 
     @property
     def state_size(self) -> int:
-        """the filter's columns (`estimation`), then the last plan (horizon entries)"""
-        return FILTER_COLUMNS + self.horizon
+        """the filter's columns (`estimation`), the last plan (horizon entries), then the decisions since the
+        episode's start"""
+        return FILTER_COLUMNS + self.horizon + 1
+
+    def drag_profile(self, obs: NDArray[np.float32], s: NDArray[np.float64]) -> NDArray[np.float64] | None:
+        """m (n, H): drag's predicted rate of each planned step over the current one, from the forecast entries
+        (None without them, or with a zero gain)."""
+        o = self.obs_size + 8
+        if obs.shape[1] < o + 4 or self.forecast_gain == 0.0:
+            return None
+        forecast = obs[:, o : o + 3].astype(np.float64) * 100.0  # Ap of today, tomorrow, the day after
+        day = np.floor((s[:, -1:] + np.arange(self.horizon)) * self.decision_interval_s / _DAY_S)
+        day -= np.floor(s[:, -1:] * self.decision_interval_s / _DAY_S)
+        ap = np.take_along_axis(forecast, np.clip(day, 0, 2).astype(np.int64), axis=1)
+        g = 0.2 * np.log1p(ap / 20.0) - 0.2 * np.log1p(forecast[:, :1] / 20.0)
+        return np.exp(self.forecast_gain * g)
 
     # -- the model: outputs y = y_free + G u -------------------------------------------------------------
     sma_entry = band.O_SMA
     thrust_entry = band.O_LAST + 1
 
+    def _drift(self, s: NDArray[np.float64], obs: NDArray[np.float32], first: int) -> NDArray[np.float64]:
+        """e_k with no thrust for k = first..H: the filter's sma error plus drag's rate summed over the steps
+        before k (each scaled by `drag_profile` when the forecast is there)."""
+        m = self.drag_profile(obs, s)
+        if m is None:
+            k = np.arange(first, self.horizon + 1)
+            return s[:, 0:1] + k * s[:, 1:2]
+        steps = np.concatenate([np.zeros((s.shape[0], 1)), np.cumsum(m, axis=1)], axis=1)[:, first:]
+        return s[:, 0:1] + steps * s[:, 1:2]
+
     def _outputs(self, s: NDArray[np.float64], obs: NDArray[np.float32]) -> NDArray[np.float64]:
         """y_free (n, ny): the outputs with no thrust."""
-        k = np.arange(1, self.horizon + 1)
-        return s[:, 0:1] + k * s[:, 1:2]
+        return self._drift(s, obs, 1)
 
     @cached_property
     def _gain(self) -> NDArray[np.float64]:
@@ -145,10 +179,12 @@ class MPC(Controller):
         s, resumed = resume_state(state, episode_start, fresh)
         if resumed:
             filter_update(s, sma, obs[:, self.thrust_entry], self.band_per_step, self.sigma, self.rate_noise)
-        previous = s[:, FILTER_COLUMNS:]
+        plan = slice(FILTER_COLUMNS, FILTER_COLUMNS + self.horizon)
+        previous = s[:, plan]
         start = np.concatenate([previous[:, 1:], previous[:, -1:]], axis=1)  # the last plan, a step on
         u = self.plan(self._outputs(s, obs), self.bounds(obs), start)
-        s[:, FILTER_COLUMNS:] = u
+        s[:, plan] = u
+        s[:, -1] += 1.0
         actions = np.zeros((obs.shape[0], 3), dtype=np.float32)
         actions[:, 1] = pulses(s, u[:, 0].copy(), self.min_throttle)
         return actions, s
@@ -177,13 +213,12 @@ class SlotMPC(MPC):
     propellant_weight: float = 0.05
 
     obs_size = slot.N_OBS
-    tasks = ("SlotKeep-v0",)
+    tasks = ("SlotKeep-v0", "SlotKeep-v1")
     sma_entry = slot.O_SMA
     thrust_entry = slot.O_ORBIT + 6
 
     def _outputs(self, s: NDArray[np.float64], obs: NDArray[np.float32]) -> NDArray[np.float64]:
-        k = np.arange(self.horizon + 1)
-        e = s[:, 0:1] + k * s[:, 1:2]  # e_0..e_H with no thrust
+        e = self._drift(s, obs, 0)  # e_0..e_H with no thrust
         slot_error = obs[:, slot.O_SLOT, None] + (e @ self._trapezoid.T) * self.slot_per_step
         return np.concatenate([slot_error, math.sqrt(self.sma_weight) * e[:, 1:]], axis=1)
 

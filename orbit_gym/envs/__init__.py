@@ -1,25 +1,42 @@
-"""Gymnasium environments of orbit_gym (OrbitKeep-v0, OrbitKeepRealistic-v0, SlotKeep-v0) and the kernels they share."""
+"""Gymnasium environments of orbit_gym (OrbitKeep-v0, OrbitKeepRealistic-v0/-v1, SlotKeep-v0/-v1) and the kernels they
+share."""
 
 from __future__ import annotations
 
-from .config import OrbitKeepConfig, RealisticConfig, SlotKeepConfig, parameter_names
+from .config import (
+    OrbitKeepConfig,
+    RealisticConfig,
+    RealisticV1Config,
+    SlotKeepConfig,
+    SlotKeepV1Config,
+    parameter_names,
+)
 from .env import TaskEnv
 from .orbit_keep import OrbitKeepEnv
 from .orbit_keep_vector import OrbitKeepVectorEnv, TaskVectorEnv
-from .realistic import OrbitKeepRealisticEnv, OrbitKeepRealisticVectorEnv
+from .realistic import (
+    OrbitKeepRealisticEnv,
+    OrbitKeepRealisticV1Env,
+    OrbitKeepRealisticV1VectorEnv,
+    OrbitKeepRealisticVectorEnv,
+)
 from .scenario import RESET_OPTIONS
-from .slot_keep import SlotKeepEnv, SlotKeepVectorEnv
+from .slot_keep import SlotKeepEnv, SlotKeepV1Env, SlotKeepV1VectorEnv, SlotKeepVectorEnv
 from .spec import TaskSpec
 
 VECTOR_ENVS: dict[str, type[TaskVectorEnv]] = {
     "OrbitKeep-v0": OrbitKeepVectorEnv,
     "OrbitKeepRealistic-v0": OrbitKeepRealisticVectorEnv,
     "SlotKeep-v0": SlotKeepVectorEnv,
+    "OrbitKeepRealistic-v1": OrbitKeepRealisticV1VectorEnv,
+    "SlotKeep-v1": SlotKeepV1VectorEnv,
 }
 ENVS: dict[str, type[TaskEnv]] = {
     "OrbitKeep-v0": OrbitKeepEnv,
     "OrbitKeepRealistic-v0": OrbitKeepRealisticEnv,
     "SlotKeep-v0": SlotKeepEnv,
+    "OrbitKeepRealistic-v1": OrbitKeepRealisticV1Env,
+    "SlotKeep-v1": SlotKeepV1Env,
 }
 
 
@@ -44,11 +61,17 @@ __all__ = [
     "OrbitKeepConfig",
     "OrbitKeepEnv",
     "OrbitKeepRealisticEnv",
+    "OrbitKeepRealisticV1Env",
+    "OrbitKeepRealisticV1VectorEnv",
     "OrbitKeepRealisticVectorEnv",
     "OrbitKeepVectorEnv",
     "RealisticConfig",
+    "RealisticV1Config",
     "SlotKeepConfig",
     "SlotKeepEnv",
+    "SlotKeepV1Config",
+    "SlotKeepV1Env",
+    "SlotKeepV1VectorEnv",
     "SlotKeepVectorEnv",
     "TaskEnv",
     "TaskSpec",

@@ -21,6 +21,8 @@ from orbit_gym.physics.limits import (
     max_step,
     max_thrust_acceleration,
 )
+from orbit_gym.physics.model_error import BIAS_STORM, SIGMA_QUIET, SIGMA_STORM, TAU_HOURS
+from orbit_gym.physics.nrlmsis import MODES as ATMOSPHERE_MODES
 
 ATMOSPHERES = ("piecewise", "exponential", "nrlmsis")
 
@@ -132,6 +134,19 @@ class OrbitKeepConfig:
     """the Sun's and the Moon's gravity"""
     srp_area_m2: float = 0.0
     """Sun-facing area for solar radiation pressure [m^2] (C_R 1.3), in the Earth's conical shadow"""
+    atmosphere_mode: str = "interpolated"
+    """how the history drives NRLMSIS (`physics.NRLMSISTable.mode`): "storm", "daily" or "interpolated"
+    (the -v0 tasks: daily values interpolated between noons, which looks up to half a day ahead)"""
+    density_error_quiet: float = 0.0
+    """the density model error process (`physics.model_error`): std of ln(truth / NRLMSIS) when quiet [-]"""
+    density_error_storm: float = 0.0
+    """... its std at storm activity (ap >= 200) [-]"""
+    density_error_storm_bias: float = 0.0
+    """... its mean at storm activity (ap >= 200): the model's under-response [-]"""
+    density_error_hours: float = 12.0
+    """... its correlation time [h]"""
+    forecast: bool = False
+    """the observation ends with a 3-day daily-Ap forecast and a storm watch (`physics.forecast`)"""
 
     # navigation
     nav_position_sigma_m: float = 0.0
@@ -177,7 +192,11 @@ class OrbitKeepConfig:
             if not isinstance(value, bool | np.bool_):
                 raise ValueError(f"{name}: must be True or False (got {value!r})")
             object.__setattr__(self, name, bool(value))
-        for name, choices in (("atmosphere", ATMOSPHERES), ("integrator", tuple(METHODS))):
+        for name, choices in (
+            ("atmosphere", ATMOSPHERES),
+            ("integrator", tuple(METHODS)),
+            ("atmosphere_mode", tuple(ATMOSPHERE_MODES)),
+        ):
             if not isinstance(getattr(self, name), str) or getattr(self, name) not in choices:
                 raise ValueError(f"{name}: must be one of {choices} (got {getattr(self, name)!r})")
         for name, bounds in RANGES.items():
@@ -224,6 +243,20 @@ class OrbitKeepConfig:
                 )
         if not self.battery_reserve_fraction < 1.0:
             raise ValueError(f"battery_reserve_fraction: must be in [0, 1) (got {self.battery_reserve_fraction!r})")
+        storms = [
+            name
+            for name, on in (
+                ("density_error_quiet > 0", self.density_error_quiet > 0.0),
+                ("density_error_storm > 0", self.density_error_storm > 0.0),
+                ("density_error_storm_bias != 0", self.density_error_storm_bias != 0.0),
+                ("atmosphere_mode != 'interpolated'", self.atmosphere_mode != "interpolated"),
+            )
+            if on
+        ]
+        if storms and self.atmosphere != "nrlmsis":
+            raise ValueError(f"atmosphere: {', '.join(storms)} act(s) on NRLMSIS: set atmosphere='nrlmsis'")
+        if self.forecast and self.start_date_range is None:
+            raise ValueError("forecast: the Ap forecast follows the space-weather history; it needs start_date_range")
 
     def _check_combination(self) -> None:
         """Cross-parameter limits: mass, the box above the floor, perigee, step and drag resolution."""
@@ -409,13 +442,17 @@ RANGES: dict[str, Range] = {
     "battery_capacity_wh": Range(0.001, 1e6, "Wh"),
     "battery_reserve_fraction": Range(0.0, 1.0),
     "battery_charge_w": Range(0.0, 1e9, "W"),
+    "density_error_quiet": Range(0.0, 2.0),
+    "density_error_storm": Range(0.0, 2.0),
+    "density_error_storm_bias": Range(-2.0, 2.0),
+    "density_error_hours": Range(0.1, 1000.0, "h"),
 }
 """Valid range of every numeric parameter (the cross-parameter limits are checked after these)."""
 
 PAIRS = ("density_scale_range", "outage_hours", "initial_charge_range", "start_date_range")
 """parameters that are pairs (low, high) or (first, last)"""
 
-FLAGS = ("j2", "drag", "rotating_atmosphere", "randomize_phase", "geodetic_height", "third_bodies")
+FLAGS = ("j2", "drag", "rotating_atmosphere", "randomize_phase", "geodetic_height", "third_bodies", "forecast")
 
 
 def _pair(name: str, value: Any, bounds: Range) -> tuple[float, float]:
@@ -587,3 +624,38 @@ class SlotKeepConfig(RealisticConfig):
                 f"window_m: the window box (window_box_multiple * window_m) must be under half an orbit, "
                 f"{math.pi * a:.4g} m (got {self.window_box_multiple * self.window_m:g} m)"
             )
+
+
+@dataclass(frozen=True)
+class RealisticV1Config(RealisticConfig):
+    """OrbitKeepRealistic-v1's scenario: -v0's, with storms as they happen.
+
+    - `atmosphere_mode="storm"`: NRLMSIS 2.1's storm-time mode, driven by the
+      3-hourly ap history as it happened, every index step-wise and never
+      ahead of its time (`physics.NRLMSISTable`);
+    - the density model's error as a process (`physics.model_error`): ln(truth
+      / NRLMSIS) with std 0.10 when quiet and 0.35 at ap >= 200, a storm-time
+      under-response of +0.7 (mean) and a correlation time of 12 h, on top of
+      -v0's hidden per-episode scale (0.8-1.25);
+    - `forecast=True`: the observation ends with the 3-day daily-Ap forecast
+      an operator gets at 00 UT and a storm watch (`physics.forecast`).
+    """
+
+    atmosphere_mode: str = "storm"
+    density_error_quiet: float = SIGMA_QUIET
+    density_error_storm: float = SIGMA_STORM
+    density_error_storm_bias: float = BIAS_STORM
+    density_error_hours: float = TAU_HOURS
+    forecast: bool = True
+
+
+@dataclass(frozen=True)
+class SlotKeepV1Config(SlotKeepConfig):
+    """SlotKeep-v1's scenario: SlotKeep-v0's, with -v1's storms (`RealisticV1Config`)."""
+
+    atmosphere_mode: str = RealisticV1Config.atmosphere_mode
+    density_error_quiet: float = RealisticV1Config.density_error_quiet
+    density_error_storm: float = RealisticV1Config.density_error_storm
+    density_error_storm_bias: float = RealisticV1Config.density_error_storm_bias
+    density_error_hours: float = RealisticV1Config.density_error_hours
+    forecast: bool = RealisticV1Config.forecast

@@ -20,7 +20,7 @@ from numba import carray, njit, prange
 from numpy.typing import NDArray
 
 from orbit_gym.physics.element_kernels import coe2rv, rv2coe
-from orbit_gym.physics.forces import density_height, model_density, zonal_energy_sma, zonal_potential
+from orbit_gym.physics.forces import F_ATM, density_height, model_density, zonal_energy_sma, zonal_potential
 from orbit_gym.physics.integrators import EVALUATIONS_PER_STEP, METHODS
 from orbit_gym.physics.scratch import stack_pointer
 
@@ -32,6 +32,7 @@ from .layout import (
     C_DRY,
     C_EPHEMERIS,
     C_FIRST_DAY,
+    C_FORECAST,
     C_GEODETIC,
     C_INC,
     C_METHOD,
@@ -63,6 +64,7 @@ from .layout import (
     I_DV,
     I_ECC,
     I_IN_BAND,
+    I_MODEL_ERROR,
     I_PROP,
     I_R_IN,
     I_R_PROP,
@@ -75,6 +77,7 @@ from .layout import (
     I_SUNLIT,
     I_TERMINATED,
     I_TIME,
+    N_SPACECRAFT_OBS,
     NONFINITE_ACTION,
     OK,
     S_A_PREV,
@@ -84,6 +87,8 @@ from .layout import (
     S_DV,
     S_EPH_K,
     S_EPOCH,
+    S_ERR_K,
+    S_ERR_Z,
     S_KEY,
     S_LAST,
     S_MASS,
@@ -143,6 +148,8 @@ def _finish(  # type: ignore[no-untyped-def]
         n_task = band.N_OBS
     if cfg[C_OBSERVE_SPACECRAFT] != 0.0:
         sensors.observe_spacecraft(sim, cfg, est, eph, daily, cfg[C_FIRST_DAY], obs, n_task)
+        if cfg[C_FORECAST] != 0.0:
+            sensors.observe_forecast(sim, daily, cfg[C_FIRST_DAY], obs, n_task + N_SPACECRAFT_OBS)
     sim[S_A_PREV] = a_obs
 
     x, y, z = sim[0], sim[1], sim[2]
@@ -162,6 +169,7 @@ def _finish(  # type: ignore[no-untyped-def]
         info[I_SUNLIT] = 1.0 if sim[S_SUNLIT] >= 0.5 else 0.0
         fm = spacecraft.force_model(cfg, sim, 0.0)
         info[I_DENSITY] = sim[S_RHO] * model_density(x, y, z, r, 1.0 / r, fm, table, sim[S_TIME], eph)
+        info[I_MODEL_ERROR] = spacecraft.model_error_factor(sim, eph, sim[S_TIME]) if fm[F_ATM] != 0.0 else 1.0
         info[I_BATTERY] = sim[S_BATTERY] / 3600.0
         info[I_AVAILABLE] = 1.0 if spacecraft.thruster_available(sim, cfg) else 0.0
     if resetting:
@@ -200,6 +208,8 @@ def reset_one(  # type: ignore[no-untyped-def]
     sim[S_COUNTER] = 0.0
     sim[S_BATTERY] = draws[D_CHARGE] * cfg[C_BATTERY_J] if cfg[C_SOLAR_W] > 0.0 else 0.0
     sim[S_EPH_K] = spacecraft.NO_WINDOW
+    sim[S_ERR_K] = spacecraft.NO_WINDOW  # the density error starts afresh at the first row
+    sim[S_ERR_Z] = 0.0
     sim[S_OUT_START] = sim[S_OUT_END] = math.inf
     if cfg[C_OUT_RATE] > 0.0:
         spacecraft.schedule_outage(sim, cfg, 0.0)

@@ -28,7 +28,8 @@ S_EPH_K = 22  # hour index (since reset) of the first row of the ephemeris windo
 S_SLOT_PREV = 23  # observed slot error at the previous decision [m]
 S_REF = 24  # 24..29: the slot's reference satellite, ECI state [m, m/s]
 S_SUNLIT = 30  # visible fraction of the Sun's disc at the end of the last step [-]
-N_SIM = 31
+S_ERR_Z, S_ERR_K = 31, 32  # the density error's unit process at its last hourly row, and that row's hour index
+N_SIM = 33
 
 # --- cfg vector ----------------------------------------------------------------------------
 C_MU, C_RE, C_J2, C_OMEGA, C_CDA, C_DRY, C_FMAX, C_VE, C_WET = 0, 1, 2, 3, 4, 5, 6, 7, 8
@@ -56,7 +57,10 @@ C_BATTERY_J, C_BATTERY_MIN_J, C_CHARGE_W = 38, 39, 40  # capacity, reserve thrus
 C_OUT_RATE, C_OUT_MIN, C_OUT_MAX = 41, 42, 43  # outages per second [1/s], shortest and longest [s]
 C_WINDOW, C_WINDOW_BOX, C_SLOT_RATE_SCALE = 44, 45, 46  # slot window, its termination box [m], slot-rate unit [m]
 C_OBSERVE_SPACECRAFT = 47  # 1: the observation ends with the spacecraft's own state (`sensors`)
-C_PARAMS = 48  # 48..62: the ForceModel's packed parameters (physics.forces.P_*); the mass sets P_BC each step
+C_ATM_MODE = 48  # how the history drives NRLMSIS (physics.nrlmsis.MODES)
+C_ERR_QUIET, C_ERR_STORM, C_ERR_BIAS, C_ERR_PHI = 49, 50, 51, 52  # the density error process (physics.model_error)
+C_FORECAST = 53  # 1: the observation ends with the Ap forecast and the storm watch (`sensors.observe_forecast`)
+C_PARAMS = 54  # 54..68: the ForceModel's packed parameters (physics.forces.P_*); the mass sets P_BC each step
 N_CFG = C_PARAMS + N_PARAMS
 
 TASK_BAND, TASK_SLOT = 0, 1
@@ -71,7 +75,8 @@ I_SMA, I_ALT, I_IN_BAND, I_DV, I_DRAG_DV, I_PROP, I_TIME = 0, 1, 2, 3, 4, 5, 6
 I_R_IN, I_R_TRACK, I_R_PROP, I_R_TERM, I_STEP_DV, I_RHO, I_ECC = 7, 8, 9, 10, 11, 12, 13
 I_SUNLIT, I_DENSITY, I_BATTERY, I_AVAILABLE, I_SLOT, I_IN_WINDOW = 14, 15, 16, 17, 18, 19
 I_REWARD, I_TERMINATED = 20, 21  # returned by step(), not put in the info dict
-N_INFO = 22
+I_MODEL_ERROR = 22  # truth density / NRLMSIS density at the spacecraft [-]
+N_INFO = 23
 
 # --- observation ---------------------------------------------------------------------------
 RATE_OBS_MAX = 2.0
@@ -79,6 +84,8 @@ ECC_OBS_MAX = 10.0
 ECC_SCALE = 1e-3
 N_SPACECRAFT_OBS = 8
 """entries `sensors.observe_spacecraft` appends in the realistic tasks"""
+N_FORECAST_OBS = 4
+"""entries `sensors.observe_forecast` appends in the -v1 realistic tasks"""
 
 OK = 0
 NONFINITE_ACTION = 1

@@ -57,6 +57,15 @@ def normal_pair(sim: NDArray[np.float64]) -> tuple[float, float]:
 
 
 @njit(cache=True, error_model="numpy", inline="always")
+def keyed_normal(key: float, counter: float) -> float:
+    """A standard normal number from numbers `counter` and `counter` + 1 of stream `key` (Box-Muller), for
+    draws addressed by what they are for (an hour, a day) rather than by their place in the sequence."""
+    u1 = 1.0 - stream_uniform(key, counter)  # in (0, 1]: the log is finite
+    u2 = stream_uniform(key, counter + 1.0)
+    return math.sqrt(-2.0 * math.log(u1)) * math.cos(2.0 * math.pi * u2)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
 def exponential(sim: NDArray[np.float64], mean: float) -> float:
     """An exponentially distributed number of the given mean."""
     return -mean * math.log(1.0 - uniform(sim))

@@ -161,9 +161,12 @@ class OrbitKeepEnv(TaskEnv):
     | solar_power_w, bus_power_w, thruster_efficiency | 0, 0, 0.45 | W, W, - | power (0 W: unlimited) |
     | battery_capacity_wh, battery_reserve_fraction | 100, 0 | Wh, - | battery (unused without a power limit) |
     | battery_charge_w, initial_charge_range | 1e6, (1, 1) | W, - | charging limit, charge at reset |
+    | atmosphere_mode, forecast | "interpolated", False | -, - | storms (NRLMSIS only; -v1 of the realistic tasks) |
+    | density_error_quiet, density_error_storm | 0, 0 | -, - | the density model's error process (off) |
+    | density_error_storm_bias, density_error_hours | 0, 12 | -, h | its storm-time excess, its correlation time |
 
-    The last six rows are the realism of OrbitKeepRealistic-v0 (whose
-    docstring explains them), off here: OrbitKeep-v0 is the ideal case.
+    The last nine rows are the realism of OrbitKeepRealistic-v0 and -v1
+    (whose docstrings explain them), off here: OrbitKeep-v0 is the ideal case.
 
     Invalid values raise ValueError at construction naming the parameter and
     its valid range: every number has a physical range (`OrbitKeepConfig`'s

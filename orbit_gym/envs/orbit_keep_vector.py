@@ -17,7 +17,7 @@ from orbit_gym._threading import PARALLEL_LOCK, run_parallel
 from .actions import as_actions
 from .env import error_entry, history_record, make_renderer
 from .kernel import evaluations_per_step, reset_rows, step_batch
-from .layout import I_REWARD, I_TERMINATED, N_DRAWS, N_INFO, N_SIM
+from .layout import I_REWARD, I_TERMINATED, N_DRAWS, N_INFO, N_SIM, S_EPOCH
 from .scenario import Pinned, check_options, draw_scenario
 from .spec import BOOL_KEYS, ORBIT_KEEP, TaskSpec
 
@@ -97,6 +97,11 @@ class TaskVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDArray[
         self._has_reset = False
         self._histories: list[list[NDArray[np.float64]]] = [[] for _ in range(n)] if render_mode else []
         self._renderers: list[Any] = []
+
+    @property
+    def episode_epochs(self) -> NDArray[np.float64]:
+        """Each sub-env's episode start [s since J2000 UTC] (UTC midnight of its start date; 0 without a calendar)."""
+        return self._sim[:, S_EPOCH].copy()
 
     # --- reset and step -----------------------------------------------------------------
 

@@ -11,12 +11,14 @@ from orbit_gym.physics import G0, J2_EARTH, MU_EARTH, R_EARTH, ForceModel, NRLMS
 from orbit_gym.physics.atmosphere import floored_table
 from orbit_gym.physics.forces import P_J2, P_OMEGA
 from orbit_gym.physics.integrators import METHODS
-from orbit_gym.physics.nrlmsis import daily_indices
+from orbit_gym.physics.model_error import hourly_correlation
+from orbit_gym.physics.nrlmsis import MODES, daily_indices
 from orbit_gym.physics.space_weather import history
 
 from .config import OrbitKeepConfig, SlotKeepConfig
 from .layout import (
     C_A_TARGET,
+    C_ATM_MODE,
     C_BAND,
     C_BATTERY_J,
     C_BATTERY_MIN_J,
@@ -29,8 +31,13 @@ from .layout import (
     C_DV_SCALE,
     C_E_SCALE,
     C_EPHEMERIS,
+    C_ERR_BIAS,
+    C_ERR_PHI,
+    C_ERR_QUIET,
+    C_ERR_STORM,
     C_FIRST_DAY,
     C_FMAX,
+    C_FORECAST,
     C_GEODETIC,
     C_HORIZON,
     C_INC,
@@ -78,7 +85,7 @@ def force_model(config: OrbitKeepConfig) -> ForceModel:
     """The ForceModel of a scenario (the epoch is a placeholder: each episode's dates fill the time window)."""
     calendar = config.start_date_range is not None
     if config.atmosphere == "nrlmsis":
-        atmosphere: object = NRLMSISTable()
+        atmosphere: object = NRLMSISTable(mode=config.atmosphere_mode)
     else:
         atmosphere = PiecewiseExponential()  # the kernels read the scenario's own (floored) table
     dry = config.wet_mass_kg - config.propellant_kg
@@ -155,6 +162,14 @@ def pack_config(
     cfg[C_OUT_MIN] = config.outage_hours[0] * 3600.0
     cfg[C_OUT_MAX] = config.outage_hours[1] * 3600.0
     cfg[C_OBSERVE_SPACECRAFT] = 1.0 if observe_spacecraft else 0.0
+    cfg[C_ATM_MODE] = MODES[config.atmosphere_mode]
+    cfg[C_ERR_QUIET] = config.density_error_quiet
+    cfg[C_ERR_STORM] = config.density_error_storm
+    cfg[C_ERR_BIAS] = config.density_error_storm_bias
+    cfg[C_ERR_PHI] = hourly_correlation(config.density_error_hours)
+    if config.forecast and not observe_spacecraft:
+        raise ValueError("forecast: the forecast entries follow the spacecraft's own; this task does not observe them")
+    cfg[C_FORECAST] = 1.0 if config.forecast else 0.0
     if isinstance(config, SlotKeepConfig):
         cfg[C_WINDOW] = config.window_m
         cfg[C_WINDOW_BOX] = config.window_box_multiple * config.window_m

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from .env import TaskEnv
 from .orbit_keep_vector import TaskVectorEnv
-from .spec import ORBIT_KEEP_REALISTIC
+from .spec import ORBIT_KEEP_REALISTIC, ORBIT_KEEP_REALISTIC_V1
 
 
 class OrbitKeepRealisticEnv(TaskEnv):
@@ -22,8 +22,11 @@ class OrbitKeepRealisticEnv(TaskEnv):
       (150 sfu: an active Sun, where the margin is small; 0 takes every
       day), and the density is NRLMSIS 2.1 (`physics.NRLMSISTable`)
       driven by the real F10.7, its 81-day mean and daily Ap of those days
-      (CelesTrak's history), with its day/night, latitude and season
-      structure: storms happen when they happened (2003-10-29, 2024-05-10).
+      (CelesTrak's history; interpolated between the days' noons,
+      `NRLMSISTable(mode="interpolated")`, which lets a storm in up to half
+      a day early: -v1 takes the indices as they happened), with its
+      day/night, latitude and season structure: storms happen when they
+      happened (2003-10-29, 2024-05-10).
       A hidden scale in `density_scale_range` (0.8-1.25) stands for the
       model's own error.
     - **Full force model.** J2..J6 (EGM96), the Sun's and the Moon's gravity,
@@ -128,6 +131,8 @@ class OrbitKeepRealisticEnv(TaskEnv):
 
     ## Version History
 
+    - v1 (OrbitKeepRealisticV1Env): storm-time NRLMSIS without look-ahead, the density model's
+      error as a process, the Ap forecast in the observation.
     - v0: initial version.
     """
 
@@ -138,3 +143,94 @@ class OrbitKeepRealisticVectorEnv(TaskVectorEnv):
     """`num_envs` OrbitKeepRealistic-v0 satellites in one batched kernel (see `TaskVectorEnv`)."""
 
     task = ORBIT_KEEP_REALISTIC
+
+
+class OrbitKeepRealisticV1Env(OrbitKeepRealisticEnv):
+    r"""
+    ## Description
+
+    OrbitKeepRealistic-v0's task with storms as they happen. Everything of
+    OrbitKeepRealistic-v0 holds (its docstring has the spacecraft, the forces, the
+    rewards and the episode end), except:
+
+    - **Storm-time NRLMSIS, never ahead of time.** The density is NRLMSIS
+      2.1 in its storm-time mode (`NRLMSISTable(mode="storm")`): the previous
+      day's F10.7, the day's 81-day mean and the 3-hourly ap history of the
+      last 57 hours as it happened; -v0 interpolated the daily Ap between
+      noons, so a storm's density began to rise up to a day before it (the
+      2024-05-10 storm: from noon on 9 May). An index enters the hourly rows
+      in the hour after its interval begins.
+    - **The model's error as measured.** The air the spacecraft flies through
+      is NRLMSIS x exp(x(t)), x a time-correlated process (12 h) with std 0.10
+      when quiet and 0.35 in storms (ap >= 200), and a storm-time excess of
+      +0.7 (mean): empirical models under-respond to storms
+      (`physics.model_error` states the sources). -v0's hidden per-episode
+      scale (0.8-1.25) stays on top. `info["density_model_error"]` reports
+      truth / NRLMSIS at the spacecraft.
+    - **The forecasts an operator gets.** The observation ends with a daily-Ap
+      forecast issued at 00 UT for today, tomorrow and the day after, of the
+      skill operational forecasts have (`physics.forecast`; measured in
+      `benchmarks/bench_forecast.py`), and a storm watch.
+
+    ## Action Space
+
+    As OrbitKeepRealistic-v0: `Box(-1, 1, (3,), float32)`, RTN thrust as a fraction of `max_thrust_n`.
+
+    ## Observation Space
+
+    `Box(low, high, (22,), float32)`: OrbitKeepRealistic-v0's 18 entries, then:
+
+    | Num | Observation | Min | Max | Unit |
+    |-----|-------------|-----|-----|------|
+    | 18 | forecast daily Ap of today (issued 00 UT) / 100 | 0 | 4 | 100 |
+    | 19 | forecast daily Ap of tomorrow / 100 | 0 | 4 | 100 |
+    | 20 | forecast daily Ap of the day after / 100 | 0 | 4 | 100 |
+    | 21 | storm watch (a forecast reaches Ap 30) | 0 | 1 | - |
+
+    ## Rewards
+
+    As OrbitKeepRealistic-v0.
+
+    ## Starting State
+
+    As OrbitKeepRealistic-v0; the density error process starts from its stationary
+    distribution, its draws and the forecast errors come from the episode's
+    noise key (so from the env's `np_random`).
+
+    ## Episode End
+
+    As OrbitKeepRealistic-v0.
+
+    ## Info
+
+    OrbitKeepRealistic-v0's keys (OrbitKeep-v0's, and `sunlit`, `density_kg_m3`,
+    `battery_wh`, `thruster_available`), plus:
+
+    | Key | Unit | Meaning |
+    |---|---|---|
+    | density_model_error | - | truth / NRLMSIS density at the spacecraft (error process x the episode's scale) |
+
+    ## Arguments
+
+    Every field of `RealisticV1Config`: -v0's, and the storm fields with
+    their -v1 defaults: `atmosphere_mode` ("storm"), `density_error_quiet`
+    (0.10), `density_error_storm` (0.35), `density_error_storm_bias` (0.7),
+    `density_error_hours` (12), `forecast` (True). Setting them to -v0's
+    ("interpolated", 0, 0, 0, -, False) gives -v0's dynamics and observation.
+
+    ## Version History
+
+    - v1: storm-time NRLMSIS driven by the 3-hourly ap history, no look-ahead
+      in the indices, the density model's error as a process, the Ap forecast
+      and storm watch in the observation.
+    - v0: OrbitKeepRealistic-v0 (daily indices interpolated between noons, a constant
+      hidden density scale, no forecast).
+    """
+
+    task = ORBIT_KEEP_REALISTIC_V1
+
+
+class OrbitKeepRealisticV1VectorEnv(OrbitKeepRealisticVectorEnv):
+    """`num_envs` OrbitKeepRealistic-v1 satellites in one batched kernel (see `TaskVectorEnv`)."""
+
+    task = ORBIT_KEEP_REALISTIC_V1

@@ -25,6 +25,7 @@ from numpy.typing import NDArray
 
 from orbit_gym.physics import MU_EARTH, R_EARTH
 from orbit_gym.physics.forces import body_positions
+from orbit_gym.physics.forecast import WATCH_AP, forecast_days
 
 from .layout import (
     C_BATTERY_J,
@@ -35,12 +36,13 @@ from .layout import (
     C_SOLAR_W,
     S_BATTERY,
     S_EPOCH,
+    S_KEY,
     S_OUT_END,
     S_OUT_START,
     S_SUNLIT,
     S_TIME,
 )
-from .noise import normal_pair
+from .noise import keyed_normal, normal_pair
 from .spacecraft import force_model, thruster_available
 
 SPACE_WEATHER_F107_MID = 150.0
@@ -153,3 +155,42 @@ SPACECRAFT_ROWS = (
     ("yesterday's daily Ap / 100", "0 .. 4", "100"),
 )
 """(meaning, range, unit) of each appended entry, for the docstrings"""
+
+
+FORECAST_STREAM = 2.0**41
+"""counter offset of the forecast's draws in the satellite's stream (three normals per issue day), keyed by the
+history's day index: the same key and day give the same forecast, whatever else the episode drew"""
+
+
+@njit(cache=True, error_model="numpy")
+def issued_forecast(key: float, day: int, daily: NDArray[np.float64]) -> tuple[float, float, float]:
+    """The daily-Ap forecast issued at 00 UT of history day `day` for that day and the two after
+    (`physics.forecast.forecast_days`), its errors from stream `key`."""
+    c = FORECAST_STREAM + 6.0 * day
+    eps = (keyed_normal(key, c), keyed_normal(key, c + 2.0), keyed_normal(key, c + 4.0))
+    return forecast_days(daily[2], day, eps)
+
+
+@njit(cache=True, error_model="numpy")
+def observe_forecast(
+    sim: NDArray[np.float64], daily: NDArray[np.float64], first_day_s: float, obs: NDArray[np.float32], o: int
+) -> None:
+    """The latest forecast into obs[o:o + 4]: daily Ap forecast / 100 for today, tomorrow and the day after,
+    and the storm watch (1 when one of them reaches WATCH_AP)."""
+    day = math.floor((sim[S_EPOCH] + sim[S_TIME] - first_day_s) / DAY)
+    f0, f1, f2 = issued_forecast(sim[S_KEY], day, daily)
+    obs[o] = f0 / 100.0
+    obs[o + 1] = f1 / 100.0
+    obs[o + 2] = f2 / 100.0
+    obs[o + 3] = 1.0 if max(f0, f1, f2) >= WATCH_AP else 0.0
+
+
+FORECAST_LOW = (0.0, 0.0, 0.0, 0.0)
+FORECAST_HIGH = (4.0, 4.0, 4.0, 1.0)
+FORECAST_ROWS = (
+    ("forecast daily Ap of today (issued 00 UT) / 100", "0 .. 4", "100"),
+    ("forecast daily Ap of tomorrow / 100", "0 .. 4", "100"),
+    ("forecast daily Ap of the day after / 100", "0 .. 4", "100"),
+    ("storm watch (a forecast Ap >= 30)", "0 or 1", "-"),
+)
+"""(meaning, range, unit) of each entry `observe_forecast` appends, for the docstrings"""

@@ -42,10 +42,12 @@ from orbit_gym.physics.forces import (
     model_tuple,
 )
 from orbit_gym.physics.integrators import integrate
-from orbit_gym.physics.nrlmsis import ROW_LENGTH, history_indices, row_into
+from orbit_gym.physics.model_error import error_moments, error_step
+from orbit_gym.physics.nrlmsis import ROW_LENGTH, atmosphere_row, scale_row
 from orbit_gym.physics.shadow import shadow_kernel
 
 from .layout import (
+    C_ATM_MODE,
     C_BATTERY_J,
     C_BATTERY_MIN_J,
     C_BUS_W,
@@ -54,6 +56,10 @@ from .layout import (
     C_DRY,
     C_DT,
     C_EPHEMERIS,
+    C_ERR_BIAS,
+    C_ERR_PHI,
+    C_ERR_QUIET,
+    C_ERR_STORM,
     C_FIRST_DAY,
     C_FMAX,
     C_GEODETIC,
@@ -78,6 +84,9 @@ from .layout import (
     S_DV,
     S_EPH_K,
     S_EPOCH,
+    S_ERR_K,
+    S_ERR_Z,
+    S_KEY,
     S_LAST,
     S_MASS,
     S_OUT_END,
@@ -86,7 +95,7 @@ from .layout import (
     S_THRUST_SCALE,
     S_TIME,
 )
-from .noise import exponential, normal_pair, uniform
+from .noise import exponential, keyed_normal, normal_pair, uniform
 
 EPHEMERIS_STEP = 3600.0
 """spacing of the Sun, Moon and NRLMSIS rows [s] (as `physics.propagator.EPHEMERIS_STEP`)"""
@@ -95,11 +104,18 @@ WINDOW_ROWS = 5
 NO_WINDOW = -1e18
 
 
+ERROR_COLUMN = EPH_ATM_COLUMN + ROW_LENGTH
+"""the window's column after the NRLMSIS row: ln(truth / model) of the density error process at the row"""
+ERROR_STREAM = 2.0**40
+"""counter offset of the density error's draws in the satellite's stream (two uniforms an hour), far from the
+sequential draws, so that they depend only on the key and the hour"""
+
+
 def window_shape(ephemeris: bool, msis: bool) -> tuple[int, int]:
-    """Shape of one satellite's ephemeris window: Sun and Moon, then the NRLMSIS row when `msis`."""
+    """Shape of one satellite's ephemeris window: Sun and Moon, then the NRLMSIS row and its error when `msis`."""
     if not ephemeris:
         return (4, 6)
-    return (WINDOW_ROWS, EPH_ATM_COLUMN + (ROW_LENGTH if msis else 0))
+    return (WINDOW_ROWS, EPH_ATM_COLUMN + (ROW_LENGTH + 1 if msis else 0))
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -115,19 +131,48 @@ def force_model(cfg: NDArray[np.float64], sim: NDArray[np.float64], bc: float) -
 
 
 @njit(cache=True, error_model="numpy")
+def _density_error(sim: NDArray[np.float64], cfg: NDArray[np.float64], hour: float, activity: float) -> float:
+    """ln(truth / NRLMSIS) at the row of hour `hour` (since reset) and activity [ap]: the unit OU process
+    (`physics.model_error`) advanced to that hour from the previous row's, its draws keyed by the hour."""
+    eps = keyed_normal(sim[S_KEY], ERROR_STREAM + 2.0 * (hour + 8.0))  # hours from -1: the window starts before
+    sim[S_ERR_Z] = error_step(sim[S_ERR_Z], eps, cfg[C_ERR_PHI], hour != sim[S_ERR_K] + 1.0)
+    sim[S_ERR_K] = hour
+    mean, sd = error_moments(activity, cfg[C_ERR_QUIET], cfg[C_ERR_STORM], cfg[C_ERR_BIAS])
+    return mean + sd * sim[S_ERR_Z]
+
+
+@njit(cache=True, error_model="numpy")
 def _fill_row(
+    sim: NDArray[np.float64],
     eph_row: NDArray[np.float64],
-    t_abs: float,
+    hour: float,
     cfg: NDArray[np.float64],
     w_by_time: NDArray[np.float64],
     ao_shape: NDArray[np.float64],
     daily: NDArray[np.float64],
 ) -> None:
+    t_abs = sim[S_EPOCH] + hour * EPHEMERIS_STEP
     eph_row[0], eph_row[1], eph_row[2] = sun_kernel(t_abs)
     eph_row[3], eph_row[4], eph_row[5] = moon_kernel(t_abs)
     if params(cfg)[P_ATM] != 0.0:
-        f, fa, ap = history_indices(t_abs, cfg[C_FIRST_DAY], daily)
-        row_into(t_abs, f, fa, ap, w_by_time, ao_shape, eph_row[EPH_ATM_COLUMN:])
+        atm = eph_row[EPH_ATM_COLUMN:ERROR_COLUMN]
+        activity = atmosphere_row(t_abs, cfg[C_FIRST_DAY], daily, int(cfg[C_ATM_MODE]), w_by_time, ao_shape, atm)
+        x = 0.0
+        if cfg[C_ERR_QUIET] != 0.0 or cfg[C_ERR_STORM] != 0.0 or cfg[C_ERR_BIAS] != 0.0:
+            x = _density_error(sim, cfg, hour, activity)
+            scale_row(atm, x)
+        eph_row[ERROR_COLUMN] = x
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def model_error_factor(sim: NDArray[np.float64], eph: NDArray[np.float64], t: float) -> float:
+    """truth / NRLMSIS density at `t` [s since reset]: the error process between the window's hourly rows (as
+    the density interpolates them) times the episode's scale."""
+    u = t / EPHEMERIS_STEP - sim[S_EPH_K]
+    k = min(max(math.floor(u), 0), eph.shape[0] - 2)
+    w = min(max(u - k, 0.0), 1.0)
+    x = eph[k, ERROR_COLUMN] + w * (eph[k + 1, ERROR_COLUMN] - eph[k, ERROR_COLUMN])
+    return sim[S_RHO] * math.exp(x)
 
 
 @njit(cache=True, error_model="numpy")
@@ -157,7 +202,7 @@ def refresh_window(
         for j in range(keep):
             eph[j, :] = eph[j + s, :]
     for j in range(keep, n):
-        _fill_row(eph[j], sim[S_EPOCH] + (k0 + j) * EPHEMERIS_STEP, cfg, w_by_time, ao_shape, daily)
+        _fill_row(sim, eph[j], k0 + j, cfg, w_by_time, ao_shape, daily)
     sim[S_EPH_K] = k0
 
 

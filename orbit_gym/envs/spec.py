@@ -10,7 +10,7 @@ from numpy.typing import NDArray
 from orbit_gym.physics.nrlmsis import fit_arrays
 
 from . import sensors
-from .config import OrbitKeepConfig, RealisticConfig, SlotKeepConfig
+from .config import OrbitKeepConfig, RealisticConfig, RealisticV1Config, SlotKeepConfig, SlotKeepV1Config
 from .layout import (
     I_ALT,
     I_AVAILABLE,
@@ -21,6 +21,7 @@ from .layout import (
     I_ECC,
     I_IN_BAND,
     I_IN_WINDOW,
+    I_MODEL_ERROR,
     I_PROP,
     I_R_IN,
     I_R_PROP,
@@ -98,10 +99,12 @@ class TaskSpec:
 
     def pack(self, config: OrbitKeepConfig) -> Packed:
         cfg, table, daily = pack_config(config, self.task, self.observe_spacecraft)
-        w_by_time, ao_shape = fit_arrays()
+        w_by_time, ao_shape = fit_arrays(config.atmosphere_mode)
         low, high = (band.bounds if self.task == TASK_BAND else slot.bounds)(cfg)
         if self.observe_spacecraft:
             low, high = low + list(sensors.SPACECRAFT_LOW), high + list(sensors.SPACECRAFT_HIGH)
+        if config.forecast:
+            low, high = low + list(sensors.FORECAST_LOW), high + list(sensors.FORECAST_HIGH)
         msis = config.atmosphere == "nrlmsis"
         return Packed(
             cfg,
@@ -147,3 +150,9 @@ SLOT_KEEP = TaskSpec(
     True,
     (*CONTRACT, *SLOT_REWARDS, *COMMON, *SPACECRAFT, ("slot_error_m", I_SLOT), ("in_window", I_IN_WINDOW)),
 )
+STORMS = (("density_model_error", I_MODEL_ERROR),)
+"""the -v1 tasks' extra info key: truth density / NRLMSIS density at the spacecraft"""
+ORBIT_KEEP_REALISTIC_V1 = TaskSpec(
+    "OrbitKeepRealistic-v1", RealisticV1Config, TASK_BAND, True, ORBIT_KEEP_REALISTIC.info + STORMS
+)
+SLOT_KEEP_V1 = TaskSpec("SlotKeep-v1", SlotKeepV1Config, TASK_SLOT, True, SLOT_KEEP.info + STORMS)

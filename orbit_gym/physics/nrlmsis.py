@@ -67,6 +67,8 @@ N_SPATIAL = 44
 """spatial functions P_n^m(sin lat) (cos, sin)(m LST), m <= 3, m <= n <= 7"""
 N_TEMPORAL = 156
 """temporal functions of (day of year, UT, F10.7, F10.7a, Ap) (`temporal_basis`)"""
+N_TEMPORAL_STORM = N_TEMPORAL + 18
+"""the storm-time fit's: the same with the geomagnetic functions over the ap history, plus 18 slow-decay ones"""
 N_OUT = 16
 """profile parameters: T_inf [K], T_B [K], (dT/dzeta)_B [K/km], then (A, p, q) of N2-like, O, He, H, then A_aO"""
 N_COEF = N_SPATIAL * N_OUT
@@ -266,15 +268,27 @@ def _density_points(
 
 
 # --- the temporal basis and the table -------------------------------------------------------------------------
-@njit(cache=True, error_model="numpy")
-def temporal_into(doy: float, ut_h: float, f107: float, f107a: float, ap: float, out: NDArray[np.float64]) -> None:
-    """The 156 temporal functions into `out`, of the day of year (0 at 1 January 00:00 UTC) [days], UT [h],
-    F10.7 and its 81-day mean [sfu] and daily Ap [-] (already clamped to the fitted domain).
+@njit(cache=True, error_model="numpy", inline="always")
+def geomagnetic_functions(ap: float) -> tuple[float, float, float]:
+    """The three functions of ap [-] in the temporal basis: (ap/100, exp(-0.02 ap) - 1, exp(-0.1 ap) - 1)."""
+    return ap / 100.0, math.exp(-0.02 * ap) - 1.0, math.exp(-0.1 * ap) - 1.0
 
-    Order: solar (1, dF, dF^2, dFa, dFa^2, dF dFa) x season (1, cos d, sin d, cos 2d, sin 2d); then
-    (1, dF, dFa) x season[:3] x UT (cos u, sin u, cos 2u, sin 2u); then the geomagnetic functions
-    (Ap/100, exp(-0.02 Ap) - 1, exp(-0.1 Ap) - 1) x (1, dFa) x season[:3] x (1, UT); dF = (F10.7 - F10.7a)/100,
-    dFa = (F10.7a - 150)/100, d and u the annual and daily phase angles.
+
+@njit(cache=True, error_model="numpy")
+def temporal_geo_into(
+    doy: float,
+    ut_h: float,
+    f107: float,
+    f107a: float,
+    geomagnetic: tuple[float, float, float],
+    slow: tuple[float, float, float],
+    out: NDArray[np.float64],
+) -> None:
+    """The temporal functions into `out` (156, or 174 for the storm-time fit), the geomagnetic functions given.
+
+    `geomagnetic`: the three functions of Ap (`geomagnetic_functions`; in storm time their weighted means over
+    the ap history with the fast decay, `storm_geomagnetic`); `slow`: storm time only, the slow-decay means
+    less the fast ones (zero for a constant history), entering as 18 more functions x (1, dFa) x season[:3].
     """
     d = 2.0 * math.pi * doy / 365.25
     u = 2.0 * math.pi * ut_h / 24.0
@@ -282,7 +296,6 @@ def temporal_into(doy: float, ut_h: float, f107: float, f107a: float, ap: float,
     solar = (1.0, df, df * df, dfa, dfa * dfa, df * dfa)
     season = (1.0, math.cos(d), math.sin(d), math.cos(2.0 * d), math.sin(2.0 * d))
     ut = (math.cos(u), math.sin(u), math.cos(2.0 * u), math.sin(2.0 * u))
-    geomagnetic = (ap / 100.0, math.exp(-0.02 * ap) - 1.0, math.exp(-0.1 * ap) - 1.0)
     k = 0
     for x in solar:
         for y in season:
@@ -301,6 +314,25 @@ def temporal_into(doy: float, ut_h: float, f107: float, f107a: float, ap: float,
                 for z in ut:
                     out[k] = g * x * season[j] * z
                     k += 1
+    if out.shape[0] > N_TEMPORAL:
+        for g in slow:
+            for x in (1.0, dfa):
+                for j in range(3):
+                    out[k] = g * x * season[j]
+                    k += 1
+
+
+@njit(cache=True, error_model="numpy")
+def temporal_into(doy: float, ut_h: float, f107: float, f107a: float, ap: float, out: NDArray[np.float64]) -> None:
+    """The 156 temporal functions into `out`, of the day of year (0 at 1 January 00:00 UTC) [days], UT [h],
+    F10.7 and its 81-day mean [sfu] and daily Ap [-] (already clamped to the fitted domain).
+
+    Order: solar (1, dF, dF^2, dFa, dFa^2, dF dFa) x season (1, cos d, sin d, cos 2d, sin 2d); then
+    (1, dF, dFa) x season[:3] x UT (cos u, sin u, cos 2u, sin 2u); then the geomagnetic functions
+    (Ap/100, exp(-0.02 Ap) - 1, exp(-0.1 Ap) - 1) x (1, dFa) x season[:3] x (1, UT); dF = (F10.7 - F10.7a)/100,
+    dFa = (F10.7a - 150)/100, d and u the annual and daily phase angles.
+    """
+    temporal_geo_into(doy, ut_h, f107, f107a, geomagnetic_functions(ap), (0.0, 0.0, 0.0), out)
 
 
 @njit(cache=True)
@@ -323,6 +355,30 @@ def temporal_basis(doy: Any, ut_h: Any, f107: Any, f107a: Any, ap: Any) -> NDArr
     out = np.empty((flat[0].size, N_TEMPORAL))
     _temporal_many(flat[0], flat[1], flat[2], flat[3], flat[4], out)
     return out.reshape((*arrays[0].shape, N_TEMPORAL))
+
+
+@njit(cache=True)
+def _storm_temporal_many(
+    doy: NDArray[np.float64],
+    ut: NDArray[np.float64],
+    f: NDArray[np.float64],
+    fa: NDArray[np.float64],
+    aps: NDArray[np.float64],
+    out: NDArray[np.float64],
+) -> None:
+    for n in range(doy.size):
+        a = aps[n]
+        fast, slow = storm_geomagnetic(a[0], a[1], a[2], a[3], a[4], a[5])
+        temporal_geo_into(doy[n], ut[n], f[n], fa[n], fast, slow, out[n])
+
+
+def storm_temporal_basis(doy: Any, ut_h: Any, f107: Any, f107a: Any, ap_history: Any) -> NDArray[np.float64]:
+    """The storm-time fit's 174 temporal functions (n, 174) of 1-D arrays and the (n, 6) ap-history entries."""
+    cols = [np.ascontiguousarray(np.asarray(v, dtype=np.float64).reshape(-1)) for v in (doy, ut_h, f107, f107a)]
+    aps = np.ascontiguousarray(np.asarray(ap_history, dtype=np.float64).reshape(-1, 6))
+    out = np.empty((cols[0].size, N_TEMPORAL_STORM))
+    _storm_temporal_many(cols[0], cols[1], cols[2], cols[3], aps, out)
+    return out
 
 
 @njit(cache=True, error_model="numpy")
@@ -381,28 +437,31 @@ def history_indices(t: float, first_day_s: float, daily: NDArray[np.float64]) ->
 
 
 @njit(cache=True, error_model="numpy", fastmath={"reassoc", "contract"})
-def row_into(
+def row_geo_into(
     t: float,
     f107: float,
     f107a: float,
-    ap: float,
+    geomagnetic: tuple[float, float, float],
+    slow: tuple[float, float, float],
     w_by_time: NDArray[np.float64],
     ao_shape: NDArray[np.float64],
     out: NDArray[np.float64],
 ) -> None:
-    """One coefficient row (ROW_LENGTH,) for `msis_density` at `t` [s since J2000] and clamped indices.
+    """One coefficient row (ROW_LENGTH,) for `msis_density` at `t` [s since J2000], clamped F10.7 indices and the
+    geomagnetic functions (`temporal_geo_into`), with the fit `w_by_time` ((156 or 174), 704), [q, i * 44 + j]).
 
-    Contracts the temporal functions with the fit (`w_by_time` (156, 704), [q, i * 44 + j]), then turns the
-    (cos, sin)(m LST) pairs into right ascension: LST angle = RA - phi, phi = GMST - UT angle (the mean Sun's
-    right ascension + pi, slow). The anomalous-O shape follows.
+    Contracts the temporal functions with the fit, then turns the (cos, sin)(m LST) pairs into right
+    ascension: LST angle = RA - phi, phi = GMST - UT angle (the mean Sun's right ascension + pi, slow). The
+    anomalous-O shape follows.
     """
-    q = carray(stack_pointer(N_TEMPORAL), (N_TEMPORAL,))  # type: ignore[call-arg]
+    nq = w_by_time.shape[0]
+    q = carray(stack_pointer(N_TEMPORAL_STORM), (nq,))  # type: ignore[call-arg]
     acc = carray(stack_pointer(N_COEF), (N_COEF,))  # type: ignore[call-arg]  # contiguous, unaliased: vectorises
     doy, ut = day_of_year(t)
-    temporal_into(doy, ut, f107, f107a, ap, q)
+    temporal_geo_into(doy, ut, f107, f107a, geomagnetic, slow, q)
     for c in range(N_COEF):
         acc[c] = 0.0
-    for k in range(N_TEMPORAL):
+    for k in range(nq):
         qk = q[k]
         wk = w_by_time[k]
         for c in range(N_COEF):
@@ -424,22 +483,187 @@ def row_into(
         out[N_COEF + k] = ao_shape[k]
 
 
-@njit(cache=True)
-def _rows_many(
-    ts: NDArray[np.float64],
-    idx: NDArray[np.float64],
+@njit(cache=True, error_model="numpy")
+def row_into(
+    t: float,
+    f107: float,
+    f107a: float,
+    ap: float,
     w_by_time: NDArray[np.float64],
     ao_shape: NDArray[np.float64],
     out: NDArray[np.float64],
 ) -> None:
-    for n in range(ts.size):
-        row_into(ts[n], idx[0, n], idx[1, n], idx[2, n], w_by_time, ao_shape, out[n])
+    """One coefficient row (ROW_LENGTH,) of the daily-Ap fit at `t` [s since J2000] and clamped indices
+    (`row_geo_into` with the functions of daily Ap)."""
+    row_geo_into(t, f107, f107a, geomagnetic_functions(ap), (0.0, 0.0, 0.0), w_by_time, ao_shape, out)
+
+
+# --- indices as the model takes them, from the history -------------------------------------------------------
+MODE_INTERPOLATED, MODE_DAILY, MODE_STORM = 0, 1, 2
+MODES = {"interpolated": MODE_INTERPOLATED, "daily": MODE_DAILY, "storm": MODE_STORM}
+"""`NRLMSISTable.mode` names and the kernels' codes"""
+THREE_HOURS = 10800.0
+STORM_DECAYS = (0.55, 0.8)
+"""per-3-hour decay factors of the storm-time fit's two ap-history weightings (fast, slow) [-]: NRLMSIS 2.1's
+own storm-time response decays by 0.57-0.74 per 3 h depending on place and time (finite differences of
+pymsis), so two weightings that bracket it, mixed by the fit, carry it"""
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def storm_weights(ex: float) -> tuple[float, float, float, float, float, float]:
+    """Weights of NRLMSIS's six ap-history entries for decay `ex` per 3 h, normalised to sum 1.
+
+    The entries: ap now, 3, 6 and 9 h before, the means of 12-33 h and 36-57 h before; the weights follow
+    the storm-time form of NRLMSISE-00 (Picone et al. 2002, JGR 107(A12), 1468; its function SG0):
+    1, ex, ex^2, ex^3, ex^4 (1 - ex^8) / (1 - ex), ex^12 (1 - ex^8) / (1 - ex).
+    """
+    tail = (1.0 - ex**8) / (1.0 - ex)
+    w = (1.0, ex, ex * ex, ex**3, ex**4 * tail, ex**12 * tail)
+    total = w[0] + w[1] + w[2] + w[3] + w[4] + w[5]
+    return (w[0] / total, w[1] / total, w[2] / total, w[3] / total, w[4] / total, w[5] / total)
+
+
+@njit(cache=True, error_model="numpy")
+def storm_geomagnetic(
+    a1: float, a2: float, a3: float, a4: float, a5: float, a6: float
+) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
+    """(fast, slow - fast): the geomagnetic functions averaged over the six ap-history entries [-] (clamped to
+    [0, AP_MAX]) with the fast and the slow weights of STORM_DECAYS (`temporal_geo_into`)."""
+    aps = (a1, a2, a3, a4, a5, a6)
+    wf = storm_weights(STORM_DECAYS[0])
+    ws = storm_weights(STORM_DECAYS[1])
+    f0 = f1 = f2 = s0 = s1 = s2 = 0.0
+    for i in range(6):
+        g0, g1, g2 = geomagnetic_functions(min(max(aps[i], 0.0), AP_MAX))
+        f0 += wf[i] * g0
+        f1 += wf[i] * g1
+        f2 += wf[i] * g2
+        s0 += ws[i] * g0
+        s1 += ws[i] * g1
+        s2 += ws[i] * g2
+    return (f0, f1, f2), (s0 - f0, s1 - f1, s2 - f2)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _ap3(sw: NDArray[np.float64], j: int) -> float:
+    """The 3-hourly ap of interval `j` (0: 00-03 UT of the history's first day), held beyond the ends."""
+    j = min(max(j, 0), 8 * sw.shape[1] - 1)
+    return sw[3 + j % 8, j // 8]
+
+
+@njit(cache=True, error_model="numpy")
+def ap_history(
+    t: float, first_day_s: float, sw: NDArray[np.float64]
+) -> tuple[float, float, float, float, float, float]:
+    """NRLMSIS's six storm-time ap entries at `t` [s since J2000] from the history table `sw`
+    (`space_weather_rows`): the 3-hourly ap of the interval holding t, of the three before, and the means of
+    the eight 3-hourly values 12-33 h and 36-57 h before (as pymsis builds its ap array)."""
+    j = math.floor((t - first_day_s) / THREE_HOURS)
+    m5 = 0.0
+    m6 = 0.0
+    for i in range(8):
+        m5 += _ap3(sw, j - 4 - i)
+        m6 += _ap3(sw, j - 12 - i)
+    return _ap3(sw, j), _ap3(sw, j - 1), _ap3(sw, j - 2), _ap3(sw, j - 3), m5 / 8.0, m6 / 8.0
+
+
+@njit(cache=True, error_model="numpy")
+def daily_step_indices(t: float, first_day_s: float, sw: NDArray[np.float64]) -> tuple[float, float, float]:
+    """(F10.7 of the previous UTC day, F10.7a and daily Ap of the day) at `t` [s since J2000], step-wise by UTC
+    day as NRLMSIS takes them (pymsis's default), held beyond the history's ends, clamped (`clamp_indices`)."""
+    n = sw.shape[1]
+    k = math.floor((t - first_day_s) / DAY)
+    kp = min(max(k - 1, 0), n - 1)
+    k = min(max(k, 0), n - 1)
+    return clamp_indices(sw[0, kp], sw[1, k], sw[2, k])
+
+
+@njit(cache=True, error_model="numpy")
+def storm_activity(a1: float, a2: float, a3: float, a4: float, a5: float, a6: float) -> float:
+    """The ap-history entries' mean [-] with the fast storm-time weights: the activity the density feels."""
+    w = storm_weights(STORM_DECAYS[0])
+    aps = (a1, a2, a3, a4, a5, a6)
+    total = 0.0
+    for i in range(6):
+        total += w[i] * min(max(aps[i], 0.0), AP_MAX)
+    return total
+
+
+@njit(cache=True, error_model="numpy")
+def atmosphere_row(
+    t: float,
+    first_day_s: float,
+    sw: NDArray[np.float64],
+    mode: int,
+    w_by_time: NDArray[np.float64],
+    ao_shape: NDArray[np.float64],
+    out: NDArray[np.float64],
+) -> float:
+    """The coefficient row at `t` [s since J2000] of an hourly time table, driven by the history `sw`; returns
+    the activity [ap] it used (daily Ap, or in storm time `storm_activity`).
+
+    `mode` (MODES): interpolated, the daily indices linear between the days' noons (the -v0 tasks); daily and
+    storm, the indices in force just before `t` (a new day's or 3-hour interval's values enter over the hour
+    after it begins, never earlier: rows are an hour apart and interpolated). `w_by_time` is the mode's fit.
+    """
+    if mode == MODE_INTERPOLATED:
+        f, fa, ap = history_indices(t, first_day_s, sw)
+        row_into(t, f, fa, ap, w_by_time, ao_shape, out)
+        return ap
+    before = t - 1.0
+    f, fa, ap = daily_step_indices(before, first_day_s, sw)
+    if mode == MODE_DAILY:
+        row_into(t, f, fa, ap, w_by_time, ao_shape, out)
+        return ap
+    a1, a2, a3, a4, a5, a6 = ap_history(before, first_day_s, sw)
+    fast, slow = storm_geomagnetic(a1, a2, a3, a4, a5, a6)
+    row_geo_into(t, f, fa, fast, slow, w_by_time, ao_shape, out)
+    return storm_activity(a1, a2, a3, a4, a5, a6)
+
+
+AMPLITUDES = (3, 6, 9, 12, 15)
+"""the profile parameters that are log amplitudes (A of each species group, A_aO)"""
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def scale_row(row: NDArray[np.float64], log_factor: float) -> None:
+    """Multiply the density a coefficient row gives everywhere by exp(`log_factor`): the constant spatial
+    function (P_0^0 = 1, column i * 44) of every log amplitude gains it."""
+    for i in AMPLITUDES:
+        row[i * N_SPATIAL] += log_factor
 
 
 @njit(cache=True)
-def _history_many(ts: NDArray[np.float64], first_day_s: float, daily: NDArray[np.float64], out: NDArray[np.float64]):  # type: ignore[no-untyped-def]
+def _rows_many(
+    ts: NDArray[np.float64],
+    idx: NDArray[np.float64],
+    storm: bool,
+    w_by_time: NDArray[np.float64],
+    ao_shape: NDArray[np.float64],
+    out: NDArray[np.float64],
+) -> None:
+    """Rows at `ts` from per-time indices `idx`: (3, n) F10.7, F10.7a, Ap, or in storm time (8, n) F10.7,
+    F10.7a and the six ap-history entries."""
     for n in range(ts.size):
-        out[0, n], out[1, n], out[2, n] = history_indices(ts[n], first_day_s, daily)
+        if storm:
+            fast, slow = storm_geomagnetic(idx[2, n], idx[3, n], idx[4, n], idx[5, n], idx[6, n], idx[7, n])
+            row_geo_into(ts[n], idx[0, n], idx[1, n], fast, slow, w_by_time, ao_shape, out[n])
+        else:
+            row_into(ts[n], idx[0, n], idx[1, n], idx[2, n], w_by_time, ao_shape, out[n])
+
+
+@njit(cache=True)
+def _history_many(
+    ts: NDArray[np.float64], first_day_s: float, sw: NDArray[np.float64], mode: int, out: NDArray[np.float64]
+):  # type: ignore[no-untyped-def]
+    """Indices at `ts` into `out`: (F10.7, F10.7a, Ap) and, in storm time, the six ap-history entries."""
+    for n in range(ts.size):
+        if mode == MODE_INTERPOLATED:
+            out[0, n], out[1, n], out[2, n] = history_indices(ts[n], first_day_s, sw)
+        else:
+            out[0, n], out[1, n], out[2, n] = daily_step_indices(ts[n], first_day_s, sw)
+        if mode == MODE_STORM:
+            out[3, n], out[4, n], out[5, n], out[6, n], out[7, n], out[8, n] = ap_history(ts[n], first_day_s, sw)
 
 
 @njit(cache=True)
@@ -459,9 +683,10 @@ def _clamped(
 
 @functools.cache
 def daily_indices() -> NDArray[np.float64]:
-    """The history's (F10.7, F10.7a, Ap) as one (3, days) array for `history_indices`."""
+    """The history as one (11, days) array for the kernels (`history_indices`, `daily_step_indices`,
+    `ap_history`): F10.7, F10.7a and daily Ap, then the eight 3-hourly ap (00-03 UT first) of each day."""
     h = history()
-    out = np.ascontiguousarray(np.stack([h.f107, h.f107a, h.ap]))
+    out = np.ascontiguousarray(np.concatenate([np.stack([h.f107, h.f107a, h.ap]), h.ap_3h.T]))
     out.flags.writeable = False
     return out
 
@@ -481,40 +706,64 @@ def _fixed_index(name: str, value: Any, low: float, high: float) -> float:
 def _load() -> dict[str, Any]:
     with np.load(DATA_FILE) as d:
         out = {k: np.asarray(d[k]) for k in d.files}
-    w = np.ascontiguousarray(out["W"], dtype=np.float64)
-    if w.shape != (N_SPATIAL, N_TEMPORAL, N_OUT):
-        raise RuntimeError(f"{DATA_FILE}: coefficients of shape {w.shape}, expected {(N_SPATIAL, N_TEMPORAL, N_OUT)}")
-    out["W"] = w
-    out["W_by_time"] = np.ascontiguousarray(w.transpose(1, 2, 0).reshape(N_TEMPORAL, N_COEF))  # [q, i * 44 + j]
+    for key, nq in (("W", N_TEMPORAL), ("W_storm", N_TEMPORAL_STORM)):
+        w = np.ascontiguousarray(out[key], dtype=np.float64)
+        if w.shape != (N_SPATIAL, nq, N_OUT):
+            raise RuntimeError(f"{DATA_FILE}: {key} of shape {w.shape}, expected {(N_SPATIAL, nq, N_OUT)}")
+        out[key] = w
+        out[key + "_by_time"] = np.ascontiguousarray(w.transpose(1, 2, 0).reshape(nq, N_COEF))  # [q, i * 44 + j]
+    if tuple(out["storm_decays"]) != STORM_DECAYS:
+        raise RuntimeError(
+            f"{DATA_FILE}: storm-time fit made for decays {tuple(out['storm_decays'])}, not {STORM_DECAYS}"
+        )
     return out
 
 
-def fit_arrays() -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """The fit for `row_into`: coefficients (156, 704) by temporal function, and the anomalous-O shape (141,)."""
+def fit_arrays(mode: str = "interpolated") -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """The fit of `mode` for `row_geo_into`: coefficients ((156 or 174), 704) by temporal function (the daily-Ap
+    fit for "interpolated" and "daily", the storm-time fit for "storm"), and the anomalous-O shape (141,)."""
     data = _load()
-    return data["W_by_time"], np.ascontiguousarray(data["ao_shape"], dtype=np.float64)
+    key = "W_storm_by_time" if _mode_code(mode) == MODE_STORM else "W_by_time"
+    return data[key], np.ascontiguousarray(data["ao_shape"], dtype=np.float64)
+
+
+def _mode_code(mode: object) -> int:
+    if not isinstance(mode, str) or mode not in MODES:
+        raise ValueError(f"mode: must be one of {', '.join(repr(m) for m in MODES)} (got {mode!r})")
+    return MODES[mode]
 
 
 @dataclass(frozen=True)
 class NRLMSISTable:
     """Thermospheric density of NRLMSIS 2.1 from a fitted table, driven by the space-weather history or fixed indices.
 
+    `mode`: how the history's indices enter, never ahead of their time except as the model defines them
+    (F10.7a is an 81-day centred mean):
+
+    - "storm" (the default): NRLMSIS 2.1's storm-time mode: previous day's F10.7, the day's F10.7a, and the
+      ap history (the 3-hourly ap now, 3, 6 and 9 h before, the means of 12-33 h and 36-57 h before, as
+      pymsis builds it with `geomagnetic_activity=-1`), through a fit to that mode;
+    - "daily": the daily mode, step-wise by UTC day (previous day's F10.7, the day's F10.7a and daily Ap);
+    - "interpolated": the daily fit with the days' values interpolated linearly between their noons, which
+      looks up to half a day ahead (the -v0 tasks keep it, bit for bit).
+
     `f107`, `f107a`, `ap`: fixed F10.7 (of the previous day, as NRLMSIS takes
-    it) and its 81-day mean [sfu], daily Ap [-]; any left None follows the
-    history (`space_weather`), interpolated linearly in time between the
-    days' noons. `scale` multiplies the density (1: the model). Use it as
-    `ForceModel(atmosphere=NRLMSISTable(), epoch=...)` or directly with
-    `density_at`.
+    it) and its 81-day mean [sfu], Ap [-] (in storm time: a constant ap history);
+    any left None follows the history (`space_weather`). `scale` multiplies the
+    density (1: the model). Use it as `ForceModel(atmosphere=NRLMSISTable(), epoch=...)`
+    or directly with `density_at`.
     """
 
     f107: float | None = None
     f107a: float | None = None
     ap: float | None = None
     scale: float = 1.0
+    mode: str = "storm"
 
     _fixed: tuple[float | None, float | None, float | None] = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
+        _mode_code(self.mode)
         fixed = (
             None if self.f107 is None else _fixed_index("f107", self.f107, F107_MIN, F107_MAX),
             None if self.f107a is None else _fixed_index("f107a", self.f107a, F107_MIN, F107_MAX),
@@ -525,44 +774,69 @@ class NRLMSISTable:
             raise ValueError(f"scale: must be a number in (0, 1000) (got {s!r})")
         object.__setattr__(self, "_fixed", fixed)
 
-    def indices(self, t: Any) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
-        """(F10.7 of the previous day, F10.7a, Ap) at times `t` [s since J2000], clamped to the fitted domain.
+    @property
+    def mode_code(self) -> int:
+        """The kernels' code of `mode` (MODES)."""
+        return MODES[self.mode]
 
-        History values are interpolated linearly between the noons of the days
-        (the previous day's for F10.7), held beyond the first and last; ValueError
-        for a time outside the history's days.
-        """
+    def _history(self, ts: NDArray[np.float64]) -> NDArray[np.float64]:
+        """(9, n) indices at `ts` from the history: F10.7, F10.7a, Ap, then the six ap-history entries."""
+        hist = history()
+        hist.day_index(float(ts.min()), "when")  # ValueError naming the covered days
+        hist.day_index(float(ts.max()), "when")
+        out = np.zeros((9, ts.size))
+        _history_many(ts, hist.first_day_s, daily_indices(), self.mode_code, out)
+        return out
+
+    def indices(self, t: Any) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+        """(F10.7 of the previous day, F10.7a, ap) at times `t` [s since J2000], clamped to the fitted domain;
+        ap is the daily Ap, or in storm time the (..., 7) array NRLMSIS takes (daily Ap, then the six
+        ap-history entries; the model ignores the first). ValueError for a time outside the history's days."""
         ts = np.ascontiguousarray(np.atleast_1d(np.asarray(t, dtype=np.float64)))
-        idx = np.empty((3, ts.size))
-        if None in self._fixed:
-            hist = history()
-            hist.day_index(float(ts.min()), "when")  # ValueError naming the covered days
-            hist.day_index(float(ts.max()), "when")  # (values are held beyond the first and last noons)
-            _history_many(ts.reshape(-1), hist.first_day_s, daily_indices(), idx)
+        flat = ts.reshape(-1)
+        idx = self._history(flat) if None in self._fixed else np.zeros((9, flat.size))
         for k, fixed in enumerate(self._fixed):
             if fixed is not None:
                 idx[k] = fixed
-        return _clamped(ts.shape, idx[0], idx[1], idx[2])
+                if k == 2:
+                    idx[3:] = fixed
+        f, fa, a = _clamped(ts.shape, idx[0], idx[1], idx[2])
+        if self.mode_code != MODE_STORM:
+            return f, fa, a
+        aps = np.concatenate([a.reshape(1, -1), np.clip(idx[3:], 0.0, AP_MAX)]).T.reshape((*ts.shape, 7))
+        return f, fa, aps
 
-    def coefficient_rows(self, t: Any, f107: Any = None, f107a: Any = None, ap: Any = None) -> NDArray[np.float64]:
+    def coefficient_rows(
+        self, t: Any, f107: Any = None, f107a: Any = None, ap: Any = None, *, before: bool = False
+    ) -> NDArray[np.float64]:
         """Rows (n, ROW_LENGTH) for `msis_density` at times `t` [s since J2000]: the coefficients of the spatial
         functions in right ascension (the Sun's local-time rotation folded in; parameter i of function j at
         column i * 44 + j), then the anomalous-O shape.
-        Indices from `indices` unless given (arrays broadcast to t, clamped to the fitted domain). `scale` is
-        not in the rows: the kernels multiply by it."""
-        ts = np.atleast_1d(np.asarray(t, dtype=np.float64))
+
+        Indices from `indices` unless given (arrays broadcast to t, clamped to the fitted domain; a given `ap`
+        in storm time is a constant history). `before`: the history's indices in force just before each t,
+        for rows a time table interpolates (a new value then enters over the interval after it begins, never
+        earlier; the "interpolated" mode has no such rule). `scale` is not in the rows: the kernels multiply by it.
+        """
+        ts = np.atleast_1d(np.asarray(t, dtype=np.float64)).reshape(-1)
         given = f107 is not None or f107a is not None or ap is not None
-        f, fa, a = _clamped(ts.shape, f107, f107a, ap) if given else self.indices(ts)
-        data = _load()
+        storm = self.mode_code == MODE_STORM
+        if given:
+            f, fa, a = _clamped(ts.shape, f107, f107a, ap)
+            idx = np.stack([f, fa] + [a] * (6 if storm else 1))
+        else:
+            shift = 1.0 if before and self.mode_code != MODE_INTERPOLATED else 0.0
+            f, fa, a = self.indices(ts - shift)
+            idx = np.stack([f, fa, *np.moveaxis(a, -1, 0)[1:]]) if storm else np.stack([f, fa, a])
+        w_by_time, ao_shape = fit_arrays(self.mode)
         rows = np.empty((ts.size, ROW_LENGTH))
-        idx = np.ascontiguousarray(np.stack([f, fa, a]).reshape(3, -1))
-        _rows_many(ts.reshape(-1), idx, data["W_by_time"], data["ao_shape"], rows)
+        _rows_many(ts, np.ascontiguousarray(idx, dtype=np.float64), storm, w_by_time, ao_shape, rows)
         return rows
 
     def density_at(self, when: Any, r_eci: Any, *, f107: Any = None, f107a: Any = None, ap: Any = None) -> Any:
         """Density [kg/m^3] at ECI positions `r_eci` (..., 3) [m] at `when` (datetime, ISO string or seconds since
         J2000; one time, or an array broadcast against the positions). Indices: those given here, else the
-        table's fixed ones, else the space-weather history."""
+        table's fixed ones, else the space-weather history (at each time exactly, as NRLMSIS takes them)."""
         r = finite_array("r_eci", r_eci, last_dim=3)
         shape = r.shape[:-1]
         if isinstance(when, np.ndarray) and when.dtype.kind in "fi":  # seconds since J2000
@@ -578,9 +852,12 @@ class NRLMSISTable:
             )
         ]
         uniq, inverse = np.unique(ts, return_inverse=True)
-        base = self.indices(uniq) if None in given else (None, None, None)
-        idx = [np.full(uniq.shape, g) if g is not None else b for g, b in zip(given, base, strict=True)]
-        rows = self.coefficient_rows(uniq, *idx)
+        if all(g is None for g in given):
+            rows = self.coefficient_rows(uniq)
+        else:
+            f, fa, a = (g if g is not None else b for g, b in zip(given, self._fixed, strict=True))
+            table = NRLMSISTable(f, fa, a, mode=self.mode)
+            rows = table.coefficient_rows(uniq)
         rows = np.concatenate([rows, rows[-1:]])  # msis_density reads row k and k + 1
         flat = np.ascontiguousarray(r.reshape(-1, 3))
         out = np.empty(flat.shape[0])
@@ -591,6 +868,7 @@ class NRLMSISTable:
 
 __all__ = [
     "DATA_FILE",
+    "MODES",
     "ROW_LENGTH",
     "NRLMSISTable",
     "geopotential",

@@ -203,7 +203,7 @@ class ForceModel:
         if bodies:
             table[:, :EPH_ATM_COLUMN] = _ephemeris_table(self.epoch_s + t0, EPHEMERIS_STEP, n)
         times = self.epoch_s + t0 + EPHEMERIS_STEP * np.arange(n)
-        table[:, EPH_ATM_COLUMN:] = self.atmosphere.coefficient_rows(times)
+        table[:, EPH_ATM_COLUMN:] = self.atmosphere.coefficient_rows(times, before=True)
         return table, t0, EPHEMERIS_STEP
 
     def acceleration(

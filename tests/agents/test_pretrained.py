@@ -11,7 +11,7 @@ from orbit_gym import ENV_IDS
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "agents"))
 from evaluate import load_policy, run_episodes
-from runs import ENTRANTS
+from runs import ENTRANTS, TO_TRAIN
 
 pytest.importorskip("stable_baselines3")
 ROOT = Path(__file__).resolve().parents[2]
@@ -27,6 +27,9 @@ def test_every_task_and_entrant_ships_three_training_seeds_that_say_what_they_us
     from train_pretrained import has_entry
 
     for env_id in ENV_IDS:
+        if env_id in TO_TRAIN:
+            assert not (PRETRAINED / env_id).exists(), f"{env_id}: shipped runs of a task in runs.TO_TRAIN"
+            continue
         for entrant in ENTRANTS:
             if not has_entry(entrant, env_id):
                 continue

@@ -74,6 +74,13 @@ def env_kwargs(draw: st.DrawFn) -> dict[str, Any]:
         kwargs["start_date_range"] = (first.isoformat(), (first + timedelta(days=draw(st.integers(0, 60)))).isoformat())
         if kwargs["atmosphere"] == "nrlmsis":
             kwargs["geodetic_height"] = True
+    if draw(st.integers(0, 9)) < 9:  # the storm fields act on NRLMSIS (and the forecast on spacecraft entries)
+        if kwargs["atmosphere"] == "nrlmsis":
+            kwargs["atmosphere_mode"] = draw(st.sampled_from(["storm", "daily", "interpolated"]))
+        else:
+            for name in ("density_error_quiet", "density_error_storm", "density_error_storm_bias"):
+                kwargs.pop(name, None)
+        kwargs["forecast"] = False  # OrbitKeep-v0 and the vector env of the fuzz have no spacecraft entries
     if draw(st.booleans()):
         kwargs["zonal_degree"] = draw(st.integers(2, 6))
     if draw(st.booleans()):

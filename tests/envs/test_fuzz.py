@@ -22,13 +22,13 @@ from .fuzzing import env_kwargs, fuzz, reset_options
 TALLY: Counter[str] = Counter()
 
 
-@settings(max_examples=80, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=100, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(kwargs=env_kwargs(), options=reset_options(), seed=st.integers(0, 2**31 - 1))
 def test_single_env_fuzz(kwargs: dict[str, Any], options: dict[str, Any] | None, seed: int) -> None:
     fuzz("single", kwargs, options, seed, 6000, TALLY, invalid_actions=True)
 
 
-@settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=50, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(
     kwargs=env_kwargs(),
     options=reset_options(),
@@ -39,13 +39,13 @@ def test_vector_env_fuzz(kwargs: dict[str, Any], options: dict[str, Any] | None,
     fuzz(kind, kwargs, options, seed, 20000, TALLY, invalid_actions=True)
 
 
-@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=50, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(kwargs=env_kwargs(), options=reset_options(), seed=st.integers(0, 2**31 - 1))
 def test_realistic_task_fuzz(kwargs: dict[str, Any], options: dict[str, Any] | None, seed: int) -> None:
     fuzz("realistic", kwargs, options, seed, 6000, TALLY, invalid_actions=True)
 
 
-@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=50, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(kwargs=env_kwargs(), options=reset_options(), seed=st.integers(0, 2**31 - 1))
 def test_slot_task_fuzz(kwargs: dict[str, Any], options: dict[str, Any] | None, seed: int) -> None:
     fuzz("slot", kwargs, options, seed, 6000, TALLY, invalid_actions=True)
@@ -61,5 +61,5 @@ def test_the_fuzzers_ran_valid_configurations_of_both_kinds() -> None:
 
 def test_the_fuzz_space_is_the_documented_one() -> None:
     # Every numeric kwarg has a range the fuzzers draw from; the rest are flags and choices.
-    others = {*FLAGS, *PAIRS, "atmosphere", "integrator", "zonal_degree"}
+    others = {*FLAGS, *PAIRS, "atmosphere", "atmosphere_mode", "integrator", "zonal_degree"}
     assert set(RANGES) | others == set(parameter_names())

@@ -64,7 +64,13 @@ def test_import_orbit_gym_before_gymnasium_registers() -> None:
         "print(*sorted(i for i in gym.registry if i in orbit_gym.ENV_IDS))"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    assert out.stdout.split() == ["OrbitKeep-v0", "OrbitKeepRealistic-v0", "SlotKeep-v0"]
+    assert out.stdout.split() == [
+        "OrbitKeep-v0",
+        "OrbitKeepRealistic-v0",
+        "OrbitKeepRealistic-v1",
+        "SlotKeep-v0",
+        "SlotKeep-v1",
+    ]
 
 
 def test_same_seed_is_bit_identical_over_1000_steps_and_seeds_differ() -> None:

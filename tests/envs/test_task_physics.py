@@ -34,7 +34,7 @@ def _run(env: gym.Env, action: np.ndarray, steps: int) -> list[dict[str, Any]]:
 def test_density_is_nrlmsis_at_the_spacecraft_for_the_episode_dates(decision_s: float) -> None:
     env = gym.make("OrbitKeepRealistic-v0", **CALM, decision_interval_s=decision_s, band_m=2000.0)
     env.reset(seed=3, options={**PINNED, "start_date": "2024-05-10"})
-    msis = NRLMSISTable()
+    msis = NRLMSISTable(mode="interpolated")  # -v0's
     epoch = seconds_since_j2000("2024-05-10")
     for _ in range(6):
         info = _run(env, ZERO, 7 if decision_s < 1000 else 1)[-1]

@@ -43,6 +43,10 @@ def test_checkers_pass_without_warnings(env_id: str) -> None:
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         warnings.filterwarnings("ignore", message="render_mode='human': matplotlib's backend")
+        # Gymnasium's own notice on the -v0 ids, kept for reproducibility now that -v1 exists
+        warnings.filterwarnings(
+            "ignore", message=".*is out of date. You should consider upgrading", category=DeprecationWarning
+        )
         check_env(gym.make(env_id).unwrapped)
         sb3_checker.check_env(gym.make(env_id).unwrapped, warn=True)
 
@@ -158,7 +162,7 @@ def test_the_horizon_is_the_same_whichever_way_the_env_is_built(env_id: str) -> 
 
 
 def band_time_left_index(env_id: str) -> int:
-    return 8 if env_id == "SlotKeep-v0" else 6
+    return 8 if env_id.startswith("SlotKeep") else 6
 
 
 @pytest.mark.parametrize("env_id", IDS)

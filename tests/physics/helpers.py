@@ -18,3 +18,17 @@ def state_from_elements(
 def leo_state(altitude_m: float = 400e3, inclination_deg: float = 51.6, e: float = 0.0, **angles: float) -> np.ndarray:
     """A LEO state at the given altitude above R_EARTH (semi-major axis R_EARTH + altitude)."""
     return state_from_elements(R_EARTH + altitude_m, e, np.radians(inclination_deg), **angles)
+
+
+def quiet_after(sw: np.ndarray, t: float, value: float = 7.0) -> np.ndarray:
+    """The space-weather table `sw` (`nrlmsis.daily_indices`) with every 3-hourly ap from the interval holding
+    `t` [s since J2000] onward replaced by a quiet `value`: the history as it would be without the storm."""
+    from orbit_gym.physics.nrlmsis import THREE_HOURS
+    from orbit_gym.physics.space_weather import history
+
+    quiet = sw.copy()
+    first = int((t - history().first_day_s) // THREE_HOURS)
+    flat = quiet[3:11].T.reshape(-1)
+    flat[first:] = value
+    quiet[3:11] = flat.reshape(-1, 8).T
+    return quiet

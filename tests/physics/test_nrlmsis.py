@@ -47,7 +47,7 @@ def test_density_matches_nrlmsis_2_1_at_random_points() -> None:
     1957 but flare-contaminated ones), Ap 0-400."""
     rng = np.random.default_rng(9)
     n = 2000
-    table = NRLMSISTable()
+    table = NRLMSISTable(mode="daily")
     start = datetime(2000, 1, 1, tzinfo=timezone.utc)
     errors = np.empty(n)
     for i in range(n):
@@ -67,8 +67,8 @@ def test_density_matches_nrlmsis_2_1_at_random_points() -> None:
     assert p99 <= 0.10
 
 
-def test_the_history_drives_the_indices_as_nrlmsis_takes_them() -> None:
-    table = NRLMSISTable()
+def test_the_interpolated_mode_of_v0_drives_the_indices_between_the_days_noons() -> None:
+    table = NRLMSISTable(mode="interpolated")
     noon = datetime(2003, 10, 29, 12, tzinfo=timezone.utc)
     f107, f107a, ap = (float(v[0]) for v in table.indices(seconds_since_j2000(noon)))
     assert f107 == pytest.approx(space_weather(noon - timedelta(days=1))["f107"])  # the previous day's flux
@@ -131,13 +131,14 @@ def test_the_force_model_uses_the_table_and_decays_as_the_orbit_averaged_density
 
 
 def test_the_kernel_density_agrees_with_density_at() -> None:
-    """The force kernel interpolates coefficient rows an hour apart; `density_at` computes them at the exact time."""
+    """The force kernel interpolates coefficient rows an hour apart; `density_at` computes them at the exact time
+    (away from the hour after a new 3-hourly ap, which the rows blend in over that hour: never ahead of time)."""
     table = NRLMSISTable()
     epoch = "2024-05-10T00:00"
     fm = ForceModel(atmosphere=table, ballistic_coefficient=0.02, epoch=epoch, j2=0.0, rotating_atmosphere=False)
     bare = ForceModel(j2=0.0)
     rng = np.random.default_rng(1)
-    for t in rng.uniform(0.0, 86400.0, 50):
+    for t in rng.integers(0, 8, 50) * 10800.0 + rng.uniform(3600.0, 10800.0, 50):
         r = rng.normal(size=3)
         r *= (WGS84_A + rng.uniform(250e3, 650e3)) / np.linalg.norm(r)
         v = np.cross([0.0, 0.0, 1.0], r)

@@ -1,7 +1,10 @@
 """Rebuild nrlmsis_table.npz: fit the NRLMSIS 2.1 surrogate of `orbit_gym.physics.nrlmsis` to pymsis.
 
     pip install pymsis            # MIT; it bundles NRL's NRLMSIS 2.1 (academic, non-commercial licence)
-    python orbit_gym/physics/data/build_nrlmsis_table.py [--samples 240000] [--seed 2026]
+    python orbit_gym/physics/data/build_nrlmsis_table.py [--samples 240000] [--seed 2026]             # daily
+    python orbit_gym/physics/data/build_nrlmsis_table.py --mode storm [--samples 240000] [--seed 2027]
+
+Each mode rewrites its own arrays of the file and keeps the other's.
 
 Steps (about 5 minutes and 14 GB-free memory on two cores):
 
@@ -21,6 +24,15 @@ Steps (about 5 minutes and 14 GB-free memory on two cores):
    scaled, ridge 1e-8).
 4. Check against a fresh, realistic set (|F10.7 - F10.7a| <= 120) at random
    heights 200-700 km and print the error percentiles stored in the file.
+
+Storm time (`--mode storm`): the same, with NRLMSIS in its storm-time mode
+(`geomagnetic_activity=-1`) fed seven-entry ap arrays: 70 % real ap histories
+from the shipped 3-hourly record at random 3-hour intervals since 1960 (half
+of them from intervals whose history holds an ap >= 50), 30 % synthetic ones
+(each entry as the daily Ap above). The temporal basis is the storm-time one
+(`nrlmsis.storm_temporal_basis`: the geomagnetic functions averaged over the
+history with the two decays of `nrlmsis.STORM_DECAYS`); the check uses real
+histories, storm intervals included in the same share.
 """
 
 from __future__ import annotations
@@ -29,6 +41,7 @@ import argparse
 import datetime as dt
 import sys
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from numba import njit
@@ -60,16 +73,73 @@ def sample(n: int, rng: np.random.Generator, realistic: bool = False) -> dict[st
     return {"doy": doy, "lon": lon, "lat": lat, "f107": f, "f107a": fa, "ap": ap}
 
 
+def real_ap_histories(n: int, rng: np.random.Generator, storm_share: float = 0.5) -> np.ndarray:
+    """(n, 7) ap arrays as NRLMSIS's storm-time mode takes them, at random 3-hour intervals of the shipped
+    history since 1960; `storm_share` of them from intervals whose six entries include an ap >= 50."""
+    from orbit_gym.physics.nrlmsis import THREE_HOURS, ap_history, daily_indices
+    from orbit_gym.physics.space_weather import history
+    from orbit_gym.physics.time import seconds_since_j2000
+
+    sw = daily_indices()
+    h = history()
+    first = int((seconds_since_j2000(dt.date(1960, 1, 1)) - h.first_day_s) // THREE_HOURS)
+    last = 8 * sw.shape[1] - 1
+    js = np.arange(first, last + 1)
+    hist = np.array([ap_history(h.first_day_s + (j + 0.5) * THREE_HOURS, h.first_day_s, sw) for j in js])
+    daily = sw[2, js // 8]
+    stormy = np.flatnonzero(hist.max(1) >= 50.0)
+    n_storm = round(storm_share * n)
+    pick = np.concatenate([rng.choice(stormy, n_storm), rng.integers(0, js.size, n - n_storm)])
+    return np.clip(np.column_stack([daily[pick], hist[pick]]), 0.0, m.AP_MAX)
+
+
+def storm_sample(n: int, rng: np.random.Generator, realistic: bool = False) -> dict[str, np.ndarray]:
+    """`sample` with seven-entry ap histories ("aps"): 70 % real (`real_ap_histories`), 30 % synthetic
+    (`realistic`: all real)."""
+    s = sample(n, rng, realistic)
+    n_real = n if realistic else int(0.7 * n)
+    synthetic = np.column_stack([sample(n - n_real, rng)["ap"] for _ in range(7)]) if n > n_real else np.zeros((0, 7))
+    aps = np.concatenate([real_ap_histories(n_real, rng), synthetic])
+    s["aps"] = aps[rng.permutation(n)]
+    s["ap"] = s["aps"][:, 0]
+    return s
+
+
+def _aps(s: dict[str, np.ndarray]) -> tuple[np.ndarray, int]:
+    """The seven-entry ap arrays and pymsis's geomagnetic_activity switch of a sample."""
+    if "aps" in s:
+        return s["aps"], -1
+    return np.repeat(s["ap"][:, None], 7, axis=1), 1
+
+
+def temporal(s: dict[str, np.ndarray], sl: slice) -> np.ndarray:
+    """The sample's temporal basis (daily or storm time)."""
+    doy, ut = s["doy"][sl], s["doy"][sl] % 1.0 * 24.0
+    if "aps" in s:
+        return m.storm_temporal_basis(doy, ut, s["f107"][sl], s["f107a"][sl], s["aps"][sl, 1:])
+    return m.temporal_basis(doy, ut, s["f107"][sl], s["f107a"][sl], s["ap"][sl])
+
+
 def run_msis(s: dict[str, np.ndarray], heights_km: np.ndarray) -> np.ndarray:
     """NRLMSIS 2.1 output (n, len(heights), 11) at the sample points."""
     import pymsis
 
     n = s["doy"].size
     dates = np.datetime64("2019-01-01T00:00") + (s["doy"] * 86400e6).astype("timedelta64[us]")
-    aps = np.repeat(s["ap"][:, None], 7, axis=1)
+    aps, activity = _aps(s)
     return np.stack(
         [
-            pymsis.calculate(dates, s["lon"], s["lat"], np.full(n, h), s["f107"], s["f107a"], aps, version=2.1)
+            pymsis.calculate(
+                dates,
+                s["lon"],
+                s["lat"],
+                np.full(n, h),
+                s["f107"],
+                s["f107a"],
+                aps,
+                geomagnetic_activity=activity,
+                version=2.1,
+            )
             for h in heights_km
         ],
         axis=1,
@@ -153,8 +223,8 @@ def extract(s: dict[str, np.ndarray], out: np.ndarray, shape: np.ndarray, lam: f
 def design(s: dict[str, np.ndarray], sl: slice) -> np.ndarray:
     lst = (s["doy"][sl] % 1.0 * 24.0 + s["lon"][sl] / 15.0) % 24.0
     spatial = _spatial(s["lat"][sl], lst)
-    temporal = m.temporal_basis(s["doy"][sl], s["doy"][sl] % 1.0 * 24.0, s["f107"][sl], s["f107a"][sl], s["ap"][sl])
-    return (spatial[:, :, None] * temporal[:, None, :]).reshape(spatial.shape[0], -1)
+    q = temporal(s, sl)
+    return (spatial[:, :, None] * q[:, None, :]).reshape(spatial.shape[0], -1)
 
 
 def fit(s: dict[str, np.ndarray], params: np.ndarray, chunk: int = 20000) -> np.ndarray:
@@ -170,23 +240,24 @@ def fit(s: dict[str, np.ndarray], params: np.ndarray, chunk: int = 20000) -> np.
         print(f"  design rows {min(i + chunk, n)}/{n}", file=sys.stderr)
     gram[np.diag_indices_from(gram)] += 1e-8 * n
     w = np.linalg.solve(gram, rhs) / scale[:, None]
-    return w.reshape(m.N_SPATIAL, m.N_TEMPORAL, m.N_OUT)
+    return w.reshape(m.N_SPATIAL, -1, m.N_OUT)
 
 
 def check(w: np.ndarray, shape: np.ndarray, rng: np.random.Generator, n: int = 20000) -> dict[str, float]:
     """Percentiles of |rho / NRLMSIS - 1| at random realistic points, heights 200-700 km."""
     import pymsis
 
-    s = sample(n, rng, realistic=True)
+    storm = w.shape[1] == m.N_TEMPORAL_STORM
+    s = (storm_sample if storm else sample)(n, rng, realistic=True)
     alt = rng.uniform(200.0, 700.0, n)
     dates = np.datetime64("2019-01-01T00:00") + (s["doy"] * 86400e6).astype("timedelta64[us]")
+    aps, activity = _aps(s)
     ref = pymsis.calculate(
-        dates, s["lon"], s["lat"], alt, s["f107"], s["f107a"], np.repeat(s["ap"][:, None], 7, 1), version=2.1
+        dates, s["lon"], s["lat"], alt, s["f107"], s["f107a"], aps, geomagnetic_activity=activity, version=2.1
     )[:, 0]
     lst = (s["doy"] % 1.0 * 24.0 + s["lon"] / 15.0) % 24.0
     spatial = _spatial(s["lat"], lst)
-    temporal = m.temporal_basis(s["doy"], s["doy"] % 1.0 * 24.0, s["f107"], s["f107a"], s["ap"])
-    p = np.einsum("ns,sqi,nq->ni", spatial, w, temporal, optimize=True)
+    p = np.einsum("ns,sqi,nq->ni", spatial, w, temporal(s, slice(None)), optimize=True)
     s2 = np.sin(np.radians(s["lat"])) ** 2
     row = np.concatenate([np.zeros(m.N_COEF), shape])
     rho = np.array([m.profile_density(alt[i] * 1e3, s2[i], p[i], row, m.N_COEF) for i in range(n)])
@@ -196,34 +267,50 @@ def check(w: np.ndarray, shape: np.ndarray, rng: np.random.Generator, n: int = 2
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--mode", choices=("daily", "storm"), default="daily")
     ap.add_argument("--samples", type=int, default=240000)
-    ap.add_argument("--seed", type=int, default=2026)
+    ap.add_argument("--seed", type=int, default=None, help="default 2026 (daily), 2027 (storm)")
     ap.add_argument("--out", type=Path, default=m.DATA_FILE)
     args = ap.parse_args(argv)
     import pymsis
 
-    rng = np.random.default_rng(args.seed)
-    print("anomalous-O shape ...", file=sys.stderr)
-    shape = ao_shape(rng)
-    print(f"NRLMSIS at {args.samples} points ...", file=sys.stderr)
-    s = sample(args.samples, rng)
+    storm = args.mode == "storm"
+    seed = args.seed if args.seed is not None else (2027 if storm else 2026)
+    rng = np.random.default_rng(seed)
+    kept: dict[str, Any] = {}
+    if args.out.exists():
+        with np.load(args.out) as d:
+            kept = {k: np.asarray(d[k]) for k in d.files}
+    if storm:
+        shape = kept["ao_shape"]  # the daily fit's anomalous-O shape serves both
+    else:
+        print("anomalous-O shape ...", file=sys.stderr)
+        shape = ao_shape(rng)
+    print(f"NRLMSIS ({args.mode}) at {args.samples} points ...", file=sys.stderr)
+    s = (storm_sample if storm else sample)(args.samples, rng)
     out = run_msis(s, np.concatenate([HEIGHTS_KM, [m.ZETA_B_HEIGHT / 1e3, 1500.0]]))
     params = extract(s, out, shape)
     del out
     print("fitting ...", file=sys.stderr)
     w = fit(s, params)
     stats = check(w, shape, rng)
-    print("check against NRLMSIS 2.1, 20,000 random points 200-700 km:", stats, file=sys.stderr)
+    print(f"check against NRLMSIS 2.1 ({args.mode}), 20,000 random points 200-700 km:", stats, file=sys.stderr)
+    source = f"fit to NRLMSIS 2.1 via pymsis {pymsis.__version__}, {args.samples} points, seed {seed}"
+    checked = np.array([stats["p50"], stats["p90"], stats["p99"], stats["max"]])
+    if storm:
+        # float32 (relative error 6e-8, far below the fit's) keeps the package data small
+        kept |= {
+            "W_storm": w.astype(np.float32),
+            "storm_decays": np.array(m.STORM_DECAYS),
+            "storm_source": source,
+            "storm_check": checked,
+        }
+    else:
+        kept |= {"W": w, "ao_shape": shape, "source": source, "check": checked}
+    kept["created"] = np.array(dt.date.today().isoformat())
     args.out.parent.mkdir(parents=True, exist_ok=True)
     tmp = args.out.with_suffix(".tmp.npz")
-    np.savez_compressed(
-        tmp,
-        W=w,
-        ao_shape=shape,
-        source=f"fit to NRLMSIS 2.1 via pymsis {pymsis.__version__}, {args.samples} points, seed {args.seed}",
-        created=dt.date.today().isoformat(),
-        check=np.array([stats["p50"], stats["p90"], stats["p99"], stats["max"]]),
-    )
+    np.savez_compressed(tmp, **kept)
     tmp.replace(args.out)  # nothing half-written
     print(f"wrote {args.out} ({args.out.stat().st_size / 1e6:.2f} MB)", file=sys.stderr)
     return 0
