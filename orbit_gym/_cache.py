@@ -1,0 +1,82 @@
+"""Numba's on-disk cache, kept consistent with the package's sources.
+
+Numba invalidates a cached function when *its own* source file changes, not
+when a module it reads constants or inlined functions from does: after a
+change to `envs/layout.py` alone, `envs/tasks/slot.py`'s cached kernels still
+held the old slot indices (seen here as an IndexError inside the step; it
+could as well be a silently wrong number). A `git pull` or an editable
+install changes only some files, so this happens to developers. At import,
+the package hashes its own sources (with the Python and numba versions); when
+the digest differs from the one stored beside the cache, it deletes the
+package's cached kernels (`.nbi`, `.nbc`, wherever numba's locators put them)
+before anything loads one, and stores the new digest. An unchanged package
+keeps its cache: the check costs a few milliseconds of hashing.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import hashlib
+import os
+import sys
+from pathlib import Path
+
+PACKAGE = Path(__file__).resolve().parent
+STAMP = "orbit_gym-sources.sha256"
+"""the digest's file, in the cache folder of the package's __init__.py"""
+
+
+def sources_digest() -> str:
+    """SHA-256 of every .py file of the package (paths and contents), the Python and the numba version."""
+    import numba
+
+    h = hashlib.sha256(f"{sys.version_info[:2]} numba {numba.__version__}".encode())
+    for path in sorted(PACKAGE.rglob("*.py")):
+        h.update(str(path.relative_to(PACKAGE)).encode())
+        h.update(path.read_bytes())
+    return h.hexdigest()
+
+
+def _cache_folder(source: Path) -> Path | None:
+    """Where numba caches the kernels of `source` (its first locator that applies), or None."""
+    from numba.core.caching import CacheImpl
+
+    def probe() -> None:  # the locators take a function; only its file matters here
+        pass
+
+    for locator in CacheImpl._locator_classes:
+        with contextlib.suppress(Exception):
+            found = locator.from_function(probe, str(source))  # type: ignore[attr-defined]
+            if found is not None:
+                return Path(found.get_cache_path())
+    return None
+
+
+def refresh_numba_cache() -> bool:
+    """Delete the package's cached kernels if its sources changed since they were written; True if it did."""
+    if os.environ.get("NUMBA_DISABLE_JIT") == "1":
+        return False
+    home = _cache_folder(PACKAGE / "__init__.py")
+    if home is None:
+        return False
+    digest = sources_digest()
+    stamp = home / STAMP
+    with contextlib.suppress(OSError):
+        if stamp.read_text().strip() == digest:
+            return False
+    for source in PACKAGE.rglob("*.py"):
+        folder = _cache_folder(source)
+        if folder is None or not folder.is_dir():
+            continue
+        for cached in (*folder.glob(f"{source.stem}.*.nbi"), *folder.glob(f"{source.stem}.*.nbc")):
+            with contextlib.suppress(OSError):  # another process may have removed it first
+                cached.unlink()
+    with contextlib.suppress(OSError):  # a read-only install: numba then caches elsewhere or not at all
+        home.mkdir(parents=True, exist_ok=True)
+        tmp = stamp.with_name(f"{STAMP}.{os.getpid()}.tmp")
+        tmp.write_text(digest + "\n")
+        tmp.replace(stamp)  # atomic: concurrent imports agree
+    return True
+
+
+__all__ = ["refresh_numba_cache", "sources_digest"]
