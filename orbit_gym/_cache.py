@@ -79,4 +79,27 @@ def refresh_numba_cache() -> bool:
     return True
 
 
-__all__ = ["refresh_numba_cache", "sources_digest"]
+_ANNOUNCED = False
+
+
+def announce_compile(kernel: str) -> None:
+    """Say once per process, on stderr, that the step kernels are about to compile, when numba has no cache of
+    `kernel` (a function of `orbit_gym/envs/kernel.py`, e.g. "step_one"): a first run otherwise sits silent for
+    minutes."""
+    global _ANNOUNCED
+    if _ANNOUNCED or os.environ.get("NUMBA_DISABLE_JIT") == "1":
+        return
+    folder = _cache_folder(PACKAGE / "envs" / "kernel.py")
+    if folder is not None and any(folder.glob(f"kernel.{kernel}-*.nbi")):
+        return
+    _ANNOUNCED = True
+    where = f"cached in {folder}" if folder is not None else "not cached: no writable cache folder"
+    print(
+        f"orbit_gym: compiling the simulation kernels (numba), about 2 minutes on two cores; "
+        f"once: they are {where} for the next runs",
+        file=sys.stderr,
+        flush=True,
+    )
+
+
+__all__ = ["announce_compile", "refresh_numba_cache", "sources_digest"]

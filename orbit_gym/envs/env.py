@@ -9,6 +9,8 @@ import numpy as np
 from gymnasium import spaces
 from numpy.typing import NDArray
 
+from orbit_gym._cache import announce_compile
+
 from .actions import as_actions
 from .kernel import reset_one, step_one
 from .layout import (
@@ -72,6 +74,7 @@ class TaskEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         self.render_mode = render_mode
         self.config = self.task.config_class.from_kwargs(**kwargs)
         self._packed = self.task.pack(self.config)
+        announce_compile("step_one")
         p = self._packed
         self._cfg, self._table = p.cfg, p.table
         self.action_space = spaces.Box(-1.0, 1.0, (3,), np.float32)

@@ -12,6 +12,7 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 from numpy.typing import NDArray
 
+from orbit_gym._cache import announce_compile
 from orbit_gym._threading import PARALLEL_LOCK, run_parallel
 
 from .actions import as_actions
@@ -64,6 +65,7 @@ class TaskVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDArray[
             raise ValueError(f"render_mode: must be None or 'rgb_array' for the vector env (got {render_mode!r})")
         self.config = self.task.config_class.from_kwargs(**kwargs)
         self._packed = p = self.task.pack(self.config)
+        announce_compile("step_batch")
         self._cfg, self._table = p.cfg, p.table
         self._parallel = run_parallel(int(num_envs), evaluations_per_step(self._cfg))
         if max_episode_steps is not None and (
