@@ -45,12 +45,16 @@ ENTRANTS: dict[str, tuple[str, str]] = {
     "history_ppo": ("ppo", "history_ppo.yml"),
     "kalman_ppo": ("ppo", "kalman_ppo.yml"),
     "residual_ppo": ("ppo", "residual_ppo.yml"),
+    "bc_ppo": ("ppo", "bc_ppo.yml"),
 }
 """the benchmark's learning entrants: name -> (algorithm, its hyperparameter file in agents/hyperparams/); an
 entrant's wrappers (orbit_gym.wrappers) are in its file, its shipped runs in pretrained/<env id>/<name>/"""
-TO_TRAIN = ("OrbitKeepRealistic-v1", "SlotKeep-v1")
-"""tasks whose hyperparameter entries exist but whose learning runs are not trained and shipped yet (the
--v1 tasks, new: the learning issue trains them); train_pretrained.py takes them only when named with --env"""
+NOT_SHIPPED = frozenset(
+    (env_id, entrant) for env_id in ("OrbitKeepRealistic-v1", "SlotKeep-v1") for entrant in ("recurrent_ppo", "sac")
+)
+"""(task, entrant) pairs whose hyperparameter entries exist (agents/train.py trains them) but whose runs are
+not trained and shipped (RecurrentPPO and SAC on the -v1 tasks: their -v0 runs are 12 and 7 min a seed and
+trail the other entrants there); train_pretrained.py takes them only when both are named"""
 RUN_FILES = (CONFIG, MODEL, STATS, BEST, BEST_STATS, "evaluations.npz", "command.txt", RLLIB_CHECKPOINT, PROGRESS)
 _CHECKPOINT = re.compile(r"(?P<prefix>.+)_(?P<steps>\d+)_steps\.zip")
 

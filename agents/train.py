@@ -5,7 +5,10 @@
     python agents/train.py --algo sac --env SlotKeep-v0 --out runs/sac
 
 Hyperparameters come from agents/hyperparams/<algo>.yml (keyed by env id, in
-rl-baselines3-zoo's format) and can be overridden on the command line. The
+rl-baselines3-zoo's format, `lin_<x>` for a linearly falling learning rate or
+clip range) and can be overridden on the command line. An entry's `wrappers`
+put the policy behind orbit_gym.wrappers; its `demonstrations` start PPO from
+a behaviour clone of a classical law (agents/demonstrations.py). The
 run folder holds what reproduces and reloads the run (agents/runs.py):
 config.yml (algorithm, task, seed, env kwargs, hyperparameters, run
 settings), model.zip + vecnormalize.pkl, best_model.zip +
@@ -33,6 +36,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+import demonstrations
 import yaml
 from runs import (
     ALGOS,
@@ -107,6 +111,20 @@ def load_hyperparams(path: Path, env_id: str = ENV_ID) -> dict[str, Any]:
     return dict(table[env_id])
 
 
+def schedule(value: Any) -> Any:
+    """rl-baselines3-zoo's `lin_<x>` (a learning rate or clip range falling linearly from x to 0 over the run)
+    as SB3's schedule; any other value as it is."""
+    if isinstance(value, str) and value.startswith("lin_"):
+        try:
+            start = float(value[4:])
+        except ValueError:
+            raise UserError(f"--hyperparams: {value!r} is not lin_<number>") from None
+        from stable_baselines3.common.utils import LinearSchedule
+
+        return LinearSchedule(start, 0.0, 1.0)  # SB3's own class: a saved model unpickles it anywhere
+    return value
+
+
 def parse_args(argv: list[str] | None = None) -> Any:
     p = Parser(__doc__)
     p.add_argument("--algo", choices=ALGOS, default=None, help="algorithm of a new run (default ppo)")
@@ -172,12 +190,27 @@ def plan(args: Any) -> tuple[dict[str, Any], Path | None, Path | None, list[str]
         config = {"algo": algo, "env_id": env_id, "seed": 0 if args.seed is None else args.seed}
         config["env_kwargs"] = env_kwargs
         config["wrappers"] = check_wrappers(hp.pop("wrappers", None) or [], env_id)
-        config["uses"] = policy_uses(algo, config["wrappers"])
+        if "env_wrapper" in hp:  # rl-baselines3-zoo's key, naming orbit_gym.wrappers' shells
+            from orbit_gym.wrappers import specs_from_env_wrapper
+
+            try:
+                zoo = specs_from_env_wrapper(hp.pop("env_wrapper"))
+            except ValueError as exc:
+                raise UserError(f"--hyperparams: {exc}") from None
+            config["wrappers"] = check_wrappers(config["wrappers"] + zoo, env_id)
+        demos = demonstrations.check(hp.pop("demonstrations", None), env_id, config["wrappers"])
+        if demos is not None:
+            if algo != "ppo":
+                raise UserError(f"--hyperparams: demonstrations start a PPO policy (got --algo {algo})")
+            config["demonstrations"] = demos
+        config["uses"] = policy_uses(algo, config["wrappers"]) + (["demonstrations"] if demos else [])
         config["hyperparams"] = hp
         config["run"] = {}
         source = (None, None)
     if args.total_timesteps is not None:
         hp["n_timesteps"] = args.total_timesteps
+    for name in ("learning_rate", "clip_range"):
+        schedule(hp.get(name))  # a bad lin_<x> is an input error before anything is written
     rollout = int(hp.get("n_steps", 1)) * int(hp["n_envs"])
     total = int(hp["n_timesteps"])
     if total % rollout:
@@ -294,8 +327,10 @@ def main(argv: list[str] | None = None) -> int:
             device="cpu",
             tensorboard_log=str(out / "tb"),
             verbose=0,
-            **{k: hp[k] for k in ALGO_KEYS[algo] if k in hp},
+            **{k: schedule(hp[k]) for k in ALGO_KEYS[algo] if k in hp},
         )
+    if source is None and config.get("demonstrations"):
+        demonstrations.start_from_demonstrations(model, train_env, config)
     with open(out / "command.txt", "a") as f:
         f.write(shlex.join([sys.executable, *sys.argv]) + "\n")
 

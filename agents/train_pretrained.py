@@ -8,8 +8,9 @@ env behind orbit_gym.wrappers). Each run is `agents/train.py --algo A --hyperpar
 logs); when it finishes, what a policy needs and what reproduces it (config.yml, model.zip,
 vecnormalize.pkl, evaluations.npz, learning_curve.png, command.txt, train.log) is copied to
 agents/pretrained/ID/E/seedS/, replacing an earlier copy. A task an entrant's file has no entry for is
-skipped. `--jobs` runs that many trainings at
-once (each uses one core: the default 2 fills this machine). Runs already complete in --runs are not
+skipped, and so is a pair in runs.NOT_SHIPPED (RecurrentPPO and SAC on the -v1 tasks) unless --env and
+--entrant both name it. `--jobs` runs that many trainings at once (each uses one core: the default 2 fills
+this machine). Runs already complete in --runs are not
 repeated. agents/benchmark.py then evaluates what is shipped. `--report` prints, from the shipped
 train.log files, the wall time and throughput of every run (a table for the README) and trains nothing.
 """
@@ -27,7 +28,7 @@ from pathlib import Path
 from typing import Any
 
 import yaml
-from runs import CONFIG, ENTRANTS, MODEL, STATS, TO_TRAIN, Parser, positive
+from runs import CONFIG, ENTRANTS, MODEL, NOT_SHIPPED, STATS, Parser, positive
 
 from orbit_gym import ENV_IDS
 
@@ -39,9 +40,7 @@ KEEP = (CONFIG, MODEL, STATS, "evaluations.npz", "learning_curve.png", "command.
 
 def parse_args(argv: list[str] | None) -> Any:
     p = Parser(__doc__)
-    p.add_argument(
-        "--env", action="append", choices=ENV_IDS, help="task ids (default: all but runs.TO_TRAIN, the -v1 tasks)"
-    )
+    p.add_argument("--env", action="append", choices=ENV_IDS, help="task ids (default: all)")
     p.add_argument("--entrant", "--algo", dest="entrant", action="append", choices=list(ENTRANTS),
                    help="entrants (default: all)")  # fmt: skip
     p.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
@@ -53,18 +52,23 @@ def parse_args(argv: list[str] | None) -> Any:
 
 
 _SUMMARY = re.compile(r"summary: (?P<steps>[\d,]+) steps in (?P<wall>\d+) s \((?P<fps>[\d,]+) fps\)")
+_CLONED = re.compile(r"demonstrations: cloned in (?P<wall>\d+) s in all")
 
 
 def report(shipped: Path) -> str:
-    """Markdown: per (task, algorithm) the budget, wall time and fps of each shipped seed (from train.log)."""
+    """Markdown: per (task, algorithm) the budget, wall time (with any demonstrations) and training fps of each
+    shipped seed (from train.log)."""
     lines = ["| task | entrant | steps | wall time per seed [min] | fps per seed |", "|---|---|---|---|---|"]
     for env_id in ENV_IDS:
         for algo in ENTRANTS:
             found = []
             for log in sorted((shipped / env_id / algo).glob("seed*/train.log")):
-                m = _SUMMARY.search(log.read_text())
+                text = log.read_text()
+                m = _SUMMARY.search(text)
+                cloned = _CLONED.search(text)  # the demonstrations come before the training's own clock
                 if m:
-                    found.append((int(m["steps"].replace(",", "")), int(m["wall"]), int(m["fps"].replace(",", ""))))
+                    wall = int(m["wall"]) + (int(cloned["wall"]) if cloned else 0)
+                    found.append((int(m["steps"].replace(",", "")), wall, int(m["fps"].replace(",", ""))))
             if found:
                 walls = ", ".join(f"{w / 60:.1f}" for _, w, _ in found)
                 fps = ", ".join(f"{f:,}" for _, _, f in found)
@@ -107,18 +111,25 @@ def train_one(env_id: str, algo: str, seed: int, runs: Path, shipped: Path) -> s
     return f"{env_id} {algo} seed {seed}: shipped to {target} ({time.time() - started:.0f} s)"
 
 
+def planned(envs: list[str] | None, entrants: list[str] | None, seeds: list[int]) -> list[tuple[str, str, int]]:
+    """The (task, entrant, seed) runs to train: every entry of the named (default: all) entrants and tasks,
+    but a pair in runs.NOT_SHIPPED only when both lists are given."""
+    named = envs is not None and entrants is not None
+    return [
+        (env_id, entrant, seed)
+        for entrant in (entrants or ENTRANTS)
+        for env_id in (envs or ENV_IDS)
+        if has_entry(entrant, env_id) and (named or (env_id, entrant) not in NOT_SHIPPED)
+        for seed in seeds
+    ]
+
+
 def main(argv: list[str] | None = None) -> int:
     args = parse_args(argv)
     if args.report:
         print(report(args.shipped))
         return 0
-    jobs = [
-        (env_id, entrant, seed)
-        for entrant in (args.entrant or ENTRANTS)
-        for env_id in (args.env or [e for e in ENV_IDS if e not in TO_TRAIN])
-        if has_entry(entrant, env_id)
-        for seed in args.seeds
-    ]
+    jobs = planned(args.env, args.entrant, args.seeds)
     with ThreadPoolExecutor(max_workers=args.jobs) as pool:
         futures = [pool.submit(train_one, *job, args.runs, args.shipped) for job in jobs]
         failed = 0

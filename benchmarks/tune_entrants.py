@@ -79,8 +79,7 @@ def run_trial(trial: Any, args: Any, folder: Path) -> float:
 
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--entrant", choices=[e for e in ENTRANTS if e not in ("ppo", "recurrent_ppo", "sac")],
-                   required=True)  # fmt: skip
+    p.add_argument("--entrant", choices=[e for e in ENTRANTS if e not in ("recurrent_ppo", "sac")], required=True)
     p.add_argument("--env", default="OrbitKeepRealistic-v0")
     p.add_argument("--trials", type=int, default=8)
     p.add_argument("--steps", type=int, default=300_000)

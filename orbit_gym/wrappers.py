@@ -16,7 +16,8 @@ evaluation scripts, so a policy trained through one meets exactly the same input
 
 An augmenter reads the observation and nothing else: not `info`, not the env's hidden scenario. What it
 computes is what a spacecraft's guidance computer could compute from the same telemetry. `USES` maps each
-wrapper to the label it gives a policy (`history`, `filter`, `planner`; the benchmark's `uses` key).
+wrapper to the label it gives a policy (`history`, `filter`, `planner`; the benchmark's `uses` key; none
+for `along_track`, an action map that reads nothing).
 """
 
 from __future__ import annotations
@@ -232,6 +233,28 @@ class ResidualAugmenter(Augmenter):
         return out
 
 
+class AlongTrackAugmenter(Augmenter):
+    """The policy commands the along-track thrust alone (action Box(-1, 1, (1,))); radial and normal are 0.
+
+    On a near-circular orbit Gauss's variational equation for the semi-major axis, da/dt = 2 a^2 v a_t / mu
+    (Vallado, "Fundamentals of Astrodynamics and Applications", the Gaussian form of the variation of
+    parameters), holds only the along-track acceleration a_t: radial and normal thrust spend delta-v [m/s]
+    and give back none of drag's sma [m]. A policy with three free entries pays for the small radial and
+    normal commands its mean never quite zeroes. The map reads nothing: the policy's `uses` is unchanged."""
+
+    def _step(self, obs: NDArray[np.float32], starts: NDArray[np.bool_], rows: Rows) -> NDArray[np.float32]:
+        return obs
+
+    def action_space(self, inner: spaces.Box) -> spaces.Box:
+        return spaces.Box(-1.0, 1.0, (1,), np.float32)
+
+    def action(self, actions: NDArray[np.float32], rows: Rows | None = None) -> NDArray[np.float32]:
+        a = np.asarray(actions, dtype=np.float32).reshape(-1, 1)
+        out = np.zeros((a.shape[0], 3), dtype=np.float32)
+        out[:, 1] = np.clip(a[:, 0], -1.0, 1.0)
+        return out
+
+
 class ChainAugmenter(Augmenter):
     """Augmenters applied in order (observations through the first, then the next); actions go back through
     them in reverse."""
@@ -268,6 +291,7 @@ WRAPPERS: dict[str, type[Augmenter]] = {
     "history": HistoryAugmenter,
     "kalman": KalmanAugmenter,
     "residual": ResidualAugmenter,
+    "along_track": AlongTrackAugmenter,
 }
 """the wrapper names of a config's `wrappers` list"""
 USES: dict[str, str] = {name: cls.uses for name, cls in WRAPPERS.items()}
@@ -284,7 +308,7 @@ def augmenter(specs: Sequence[Mapping[str, Any]], observation_space: spaces.Box,
             raise ValueError(f"wrappers: each entry needs a name in {', '.join(WRAPPERS)} (got {spec!r})")
         kwargs = {k: v for k, v in spec.items() if k != "name"}
         cls = WRAPPERS[spec["name"]]
-        if cls is not HistoryAugmenter:
+        if cls in (KalmanAugmenter, ResidualAugmenter):  # the ones that read the task's entries
             kwargs.setdefault("env_id", env_id)
         try:
             part = cls(space, **kwargs)
@@ -300,7 +324,7 @@ def uses(specs: Sequence[Mapping[str, Any]]) -> list[str]:
     out: list[str] = []
     for spec in specs:
         label = USES[str(spec["name"])]
-        if label not in out:
+        if label and label not in out:
             out.append(label)
     return out
 
@@ -363,6 +387,35 @@ class Residual(Augment):
         super().__init__(env, [{"name": "residual", "law": law, "scale": scale}])
 
 
+class AlongTrack(Augment):
+    """The policy commands the along-track thrust alone (action Box(-1, 1, (1,))); radial and normal are 0."""
+
+    def __init__(self, env: gym.Env[Any, Any]) -> None:
+        gym.utils.RecordConstructorArgs.__init__(self)
+        super().__init__(env, [{"name": "along_track"}])
+
+
+SHELLS: dict[str, type[Augment]] = {"history": History, "kalman": KalmanEstimate, "residual": Residual,
+                                    "along_track": AlongTrack}  # fmt: skip
+"""wrapper name -> its Gymnasium shell (rl-baselines3-zoo's `env_wrapper: orbit_gym.wrappers.<shell>`)"""
+
+
+def specs_from_env_wrapper(value: Any) -> list[dict[str, Any]]:
+    """rl-baselines3-zoo's `env_wrapper` (a class path, {path: kwargs}, or a list of them) naming these shells,
+    as a `wrappers` list; ValueError for anything else."""
+    names = {f"{__name__}.{cls.__name__}": name for name, cls in SHELLS.items()}
+    out: list[dict[str, Any]] = []
+    for item in value if isinstance(value, list) else [value]:
+        path, kwargs = (item, {}) if isinstance(item, str) else next(iter(item.items()), (None, {}))
+        if path not in names or (isinstance(item, Mapping) and len(item) != 1) or not isinstance(kwargs, Mapping):
+            valid = ", ".join(names)
+            raise ValueError(
+                f"env_wrapper: each entry must be one of {valid}, alone or as {{path: kwargs}} (got {item!r})"
+            )
+        out.append({"name": names[path], **(kwargs or {})})
+    return out
+
+
 def wrap(env: gym.Env[Any, Any], specs: Sequence[Mapping[str, Any]]) -> gym.Env[Any, Any]:
     """`env` behind a config's `wrappers` list (unchanged when it is empty)."""
     return Augment(env, specs) if specs else env
@@ -419,8 +472,11 @@ class AugmentVector(VectorWrapper):
 
 
 __all__ = [
+    "SHELLS",
     "USES",
     "WRAPPERS",
+    "AlongTrack",
+    "AlongTrackAugmenter",
     "Augment",
     "AugmentVector",
     "Augmenter",
@@ -432,6 +488,7 @@ __all__ = [
     "Residual",
     "ResidualAugmenter",
     "augmenter",
+    "specs_from_env_wrapper",
     "uses",
     "wrap",
 ]

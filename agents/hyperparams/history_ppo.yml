@@ -49,7 +49,12 @@ SlotKeep-v0: &slot_v0
       pi: [64, 64]
       vf: [64, 64]
 
-# The -v1 tasks (storms as they happen): -v0's values until a search on -v1; not trained or shipped yet
-# (runs.TO_TRAIN), `agents/train.py --env OrbitKeepRealistic-v1` trains one.
-OrbitKeepRealistic-v1: *realistic_v0
-SlotKeep-v1: *slot_v0
+# The -v1 tasks (storms as they happen): -v0's searched values (the -v1 observation adds the forecast's four
+# entries; no search of its own) with three times the budget: -v0's learning curves still rose at 1 M steps,
+# and 3 M steps take ~8 min here (the 60 min bar allows far more).
+OrbitKeepRealistic-v1:
+  <<: *realistic_v0
+  n_timesteps: 3000000
+SlotKeep-v1:
+  <<: *slot_v0
+  n_timesteps: 3000000

@@ -1,7 +1,7 @@
 # PPO hyperparameters, keyed by env id in rl-baselines3-zoo's format (plain YAML, no eval).
 # Used by agents/train.py --algo ppo, and by `python -m rl_zoo3.train --algo ppo --env OrbitKeep-v0
 # --gym-packages orbit_gym --conf-file agents/hyperparams/ppo.yml`.
-OrbitKeep-v0: &orbit_keep
+_base: &orbit_keep
   n_envs: 16
   n_timesteps: 1200000
   policy: MlpPolicy
@@ -22,6 +22,24 @@ OrbitKeep-v0: &orbit_keep
       pi: [64, 64]
       vf: [64, 64]
 
+# OrbitKeep-v0's policy commands the along-track thrust alone (orbit_gym.wrappers.AlongTrack, an action map
+# that reads nothing; rl-baselines3-zoo's own `env_wrapper` key, so the zoo reads this entry too): with
+# three free entries PPO spent 1.6 % more delta-v than drag took (efficiency 0.984) on radial and normal
+# commands its mean never zeroed. The realistic -v0 entries keep the three entries their shipped runs were
+# trained with; the -v1 ones take AlongTrack too.
+# Values: Optuna TPE, 8 trials x 1.2M steps on training seeds, ranked on 20 tuning episodes (seeds 100-119):
+# benchmarks/tune_entrants.py (README "Tuning budgets").
+OrbitKeep-v0:
+  <<: *orbit_keep
+  env_wrapper: orbit_gym.wrappers.AlongTrack
+  n_epochs: 5
+  learning_rate: 0.000589
+  policy_kwargs:
+    log_std_init: -0.73
+    net_arch:
+      pi: [128, 128]
+      vf: [128, 128]
+
 # The realistic tasks take OrbitKeep-v0's settings (YAML merge keys; no tuning of their own) with a
 # larger budget: 2 M steps, ~6 min here.
 OrbitKeepRealistic-v0: &realistic_v0
@@ -32,7 +50,10 @@ SlotKeep-v0: &slot_v0
   <<: *orbit_keep
   n_timesteps: 2000000
 
-# The -v1 tasks (storms as they happen): -v0's values until a search on -v1; not trained or shipped yet
-# (runs.TO_TRAIN), `agents/train.py --env OrbitKeepRealistic-v1` trains one.
-OrbitKeepRealistic-v1: *realistic_v0
-SlotKeep-v1: *slot_v0
+# The -v1 tasks (storms as they happen): -v0's values (no search on -v1), along-track thrust only.
+OrbitKeepRealistic-v1:
+  <<: *realistic_v0
+  env_wrapper: orbit_gym.wrappers.AlongTrack
+SlotKeep-v1:
+  <<: *slot_v0
+  env_wrapper: orbit_gym.wrappers.AlongTrack

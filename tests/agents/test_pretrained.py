@@ -11,7 +11,7 @@ from orbit_gym import ENV_IDS
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "agents"))
 from evaluate import load_policy, run_episodes
-from runs import ENTRANTS, TO_TRAIN
+from runs import ENTRANTS, NOT_SHIPPED
 
 pytest.importorskip("stable_baselines3")
 ROOT = Path(__file__).resolve().parents[2]
@@ -27,10 +27,10 @@ def test_every_task_and_entrant_ships_three_training_seeds_that_say_what_they_us
     from train_pretrained import has_entry
 
     for env_id in ENV_IDS:
-        if env_id in TO_TRAIN:
-            assert not (PRETRAINED / env_id).exists(), f"{env_id}: shipped runs of a task in runs.TO_TRAIN"
-            continue
         for entrant in ENTRANTS:
+            if (env_id, entrant) in NOT_SHIPPED:
+                assert not (PRETRAINED / env_id / entrant).exists(), f"{env_id} {entrant}: in runs.NOT_SHIPPED"
+                continue
             if not has_entry(entrant, env_id):
                 continue
             seeds = sorted(p.name for p in (PRETRAINED / env_id / entrant).glob("seed*"))
@@ -41,6 +41,17 @@ def test_every_task_and_entrant_ships_three_training_seeds_that_say_what_they_us
                 config = yaml.safe_load((PRETRAINED / env_id / entrant / seed / "config.yml").read_text())
                 assert set(config["uses"]) <= {"history", "recurrent", "filter", "planner", "demonstrations"}
                 assert ("recurrent" in config["uses"]) == (config["algo"] == "recurrent_ppo"), (env_id, entrant)
+
+
+def test_train_pretrained_retrains_what_is_shipped() -> None:
+    """Its default plan is exactly the shipped runs; a pair in NOT_SHIPPED trains only when named."""
+    from train_pretrained import planned
+
+    shipped = {(r.parts[-3], r.parts[-2], int(r.name[4:])) for r in RUNS}
+    assert set(planned(None, None, [0, 1, 2])) == shipped
+    pair = sorted(NOT_SHIPPED)[0]
+    assert planned([pair[0]], [pair[1]], [0]) == [(*pair, 0)]
+    assert (*pair, 0) not in planned([pair[0]], None, [0])
 
 
 def test_the_readme_publishes_the_benchmark_table() -> None:

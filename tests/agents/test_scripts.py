@@ -453,7 +453,8 @@ def test_train_pretrained_reports_the_shipped_runs() -> None:
     done = _run([sys.executable, str(ROOT / "agents" / "train_pretrained.py"), "--report"])
     assert done.returncode == 0, done.stderr
     rows = [line for line in done.stdout.splitlines() if line.startswith("| ") and "steps" not in line]
-    assert len(rows) == 15  # every (task, entrant), each with its three seeds' wall time and fps
+    shipped = {p.parent.parent for p in (ROOT / "agents" / "pretrained").glob("*/*/seed0/train.log")}
+    assert len(rows) == len(shipped) >= 15  # every (task, entrant), each with its three seeds' wall time and fps
     for row in rows:
         walls = [float(w) for w in row.split("|")[4].split(",")]
         assert len(walls) == 3 and max(walls) <= 60.0  # the bar: every shipped run within 60 min here
@@ -476,3 +477,53 @@ def test_rllib_paths_without_ray_say_what_to_install(tmp_path: Path) -> None:
     (run / "config.yml").write_text("framework: rllib\nalgo: ppo\nenv_id: OrbitKeep-v0\nenv_kwargs: {}\n")
     done = _run([*EVALUATE, "--policy", str(run), "--out", str(tmp_path / "ev")])
     assert done.returncode == 2 and "an RLlib checkpoint needs Ray RLlib" in done.stderr, done.stderr
+
+
+def _bc_hyperparams(tmp_path: Path, **demonstrations: object) -> Path:
+    import yaml
+
+    entry = yaml.safe_load((ROOT / "agents" / "hyperparams" / "bc_ppo.yml").read_text())["SlotKeep-v1"]
+    entry["demonstrations"] = {**entry["demonstrations"], **demonstrations}
+    entry["learning_rate"] = "lin_0.0001"
+    path = tmp_path / "bc.yml"
+    path.write_text(yaml.safe_dump({"SlotKeep-v1": entry}))
+    return path
+
+
+@pytest.mark.slow
+def test_a_policy_started_from_demonstrations_clones_the_law_first(tmp_path: Path) -> None:
+    """bc_ppo: the law's episodes, then a supervised fit whose loss falls, then PPO; config.yml says so."""
+    import yaml
+
+    hp = _bc_hyperparams(tmp_path, steps=2048, epochs=3, batch_size=256)
+    out = tmp_path / "bc"
+    done = _run([*TRAIN, "--algo", "ppo", "--env", "SlotKeep-v1", "--hyperparams", str(hp), "--out", str(out),
+                 "--total-timesteps", "1024", *SMALL])  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    assert "demonstrations: slot_mpc flew 2,048 steps" in done.stdout, done.stdout
+    losses = [float(m) for m in re.findall(r"cloning epoch \d: action mse ([\d.]+)", done.stdout)]
+    assert len(losses) == 3 and losses[-1] < losses[0], done.stdout
+    config = yaml.safe_load((out / "config.yml").read_text())
+    assert config["uses"] == ["filter", "history", "demonstrations"]
+    assert config["demonstrations"]["law"] == "slot_mpc" and config["hyperparams"]["learning_rate"] == "lin_0.0001"
+    evaluated = _run([*EVALUATE, "--policy", str(out), "--episodes", "1", "--out", str(tmp_path / "eval")])
+    assert evaluated.returncode == 0, evaluated.stderr
+    assert "Could not deserialize" not in evaluated.stderr  # SB3's own LinearSchedule pickles plainly
+
+
+@pytest.mark.parametrize(
+    ("change", "message"),
+    [
+        ({"law": "deadband"}, "law must be one of noop, slot_deadband, slot_mpc for SlotKeep-v1"),
+        ({"steps": 0}, "steps must be an integer >= 1"),
+        ({"learning_rate": 2.0}, "learning_rate must be in (0, 1]"),
+        ({"speed": 1}, "unknown fields ['speed']"),
+    ],
+    ids=["wrong-law", "no-steps", "bad-rate", "unknown-field"],
+)
+def test_bad_demonstrations_exit_2_and_write_nothing(tmp_path: Path, change: dict[str, object], message: str) -> None:
+    out = tmp_path / "bc"
+    done = _run([*TRAIN, "--algo", "ppo", "--env", "SlotKeep-v1", "--hyperparams",
+                 str(_bc_hyperparams(tmp_path, **change)), "--out", str(out)])  # fmt: skip
+    assert done.returncode == 2 and message in done.stderr, done.stderr
+    assert not out.exists()

@@ -186,3 +186,33 @@ def test_bad_wrapper_input_names_the_parameter() -> None:
 def test_uses_labels() -> None:
     assert uses(EVERY["SlotKeep-v0"]) == ["planner", "filter", "history"]
     assert uses([{"name": "history", "k": 2}, {"name": "history", "k": 4}]) == ["history"]
+
+
+def test_along_track_commands_one_entry_and_carries_no_label() -> None:
+    """along_track: the policy's one entry is the env's along-track command (clipped), radial and normal 0;
+    the wrapped env equals the bare env fed [0, a, 0], step for step."""
+    wrapped = wrap(gym.make("OrbitKeep-v0"), [{"name": "along_track"}])
+    bare = gym.make("OrbitKeep-v0")
+    assert wrapped.action_space == gym.spaces.Box(-1.0, 1.0, (1,), np.float32)
+    check_env(wrapped, skip_render_check=True)
+    o1, _ = wrapped.reset(seed=3)
+    o2, _ = bare.reset(seed=3)
+    assert np.array_equal(o1, o2)
+    for a in np.random.default_rng(1).uniform(-1.5, 1.5, (60, 1)).astype(np.float32):
+        o1, r1, *_ = wrapped.step(a)
+        o2, r2, *_ = bare.step(np.array([0.0, np.clip(a[0], -1, 1), 0.0], dtype=np.float32))
+        assert np.array_equal(o1, o2) and r1 == r2
+    assert uses([{"name": "along_track"}]) == [] and uses([{"name": "along_track"}, {"name": "kalman"}]) == ["filter"]
+
+
+def test_rl_zoo_env_wrapper_names_the_same_wrappers() -> None:
+    from orbit_gym.wrappers import specs_from_env_wrapper
+
+    assert specs_from_env_wrapper("orbit_gym.wrappers.AlongTrack") == [{"name": "along_track"}]
+    assert specs_from_env_wrapper([{"orbit_gym.wrappers.History": {"k": 8}}, "orbit_gym.wrappers.KalmanEstimate"]) == [
+        {"name": "history", "k": 8},
+        {"name": "kalman"},
+    ]
+    for bad in ("gymnasium.wrappers.FrameStack", {"orbit_gym.wrappers.History": 8}, [{}]):
+        with pytest.raises(ValueError, match="env_wrapper: each entry must be one of"):
+            specs_from_env_wrapper(bad)

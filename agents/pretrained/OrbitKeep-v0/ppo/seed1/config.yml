@@ -2,6 +2,8 @@ algo: ppo
 env_id: OrbitKeep-v0
 seed: 1
 env_kwargs: {}
+wrappers:
+- name: along_track
 uses: []
 hyperparams:
   n_envs: 16
@@ -10,23 +12,23 @@ hyperparams:
   normalize: true
   n_steps: 256
   batch_size: 512
-  n_epochs: 10
+  n_epochs: 5
   gamma: 0.99
   gae_lambda: 0.95
-  learning_rate: 0.0003
+  learning_rate: 0.000589
   clip_range: 0.2
   ent_coef: 0.0
   vf_coef: 0.5
   max_grad_norm: 0.5
   policy_kwargs:
-    log_std_init: -1.5
+    log_std_init: -0.73
     net_arch:
       pi:
-      - 64
-      - 64
+      - 128
+      - 128
       vf:
-      - 64
-      - 64
+      - 128
+      - 128
 run:
   eval_freq: 100000
   checkpoint_freq: 200000

@@ -1,0 +1,35 @@
+algo: ppo
+env_id: OrbitKeepRealistic-v1
+seed: 0
+env_kwargs: {}
+wrappers:
+- name: along_track
+uses: []
+hyperparams:
+  n_envs: 16
+  n_timesteps: 2002944
+  policy: MlpPolicy
+  normalize: true
+  n_steps: 256
+  batch_size: 512
+  n_epochs: 10
+  gamma: 0.99
+  gae_lambda: 0.95
+  learning_rate: 0.0003
+  clip_range: 0.2
+  ent_coef: 0.0
+  vf_coef: 0.5
+  max_grad_norm: 0.5
+  policy_kwargs:
+    log_std_init: -1.5
+    net_arch:
+      pi:
+      - 64
+      - 64
+      vf:
+      - 64
+      - 64
+run:
+  eval_freq: 100000
+  checkpoint_freq: 200000
+  eval_episodes: 8

@@ -1,0 +1,46 @@
+algo: ppo
+env_id: SlotKeep-v1
+seed: 0
+env_kwargs: {}
+wrappers:
+- name: kalman
+- name: history
+  k: 3
+demonstrations:
+  law: slot_mpc
+  steps: 300000
+  epochs: 20
+  batch_size: 2048
+  learning_rate: 0.001
+uses:
+- filter
+- history
+- demonstrations
+hyperparams:
+  n_envs: 16
+  n_timesteps: 1003520
+  policy: MlpPolicy
+  normalize: true
+  n_steps: 256
+  batch_size: 512
+  n_epochs: 5
+  gamma: 0.99
+  gae_lambda: 0.95
+  learning_rate: 5.0e-05
+  clip_range: 0.1
+  ent_coef: 0.0
+  vf_coef: 0.5
+  max_grad_norm: 0.5
+  policy_kwargs:
+    log_std_init: -2.3
+    net_arch:
+      pi:
+      - 128
+      - 128
+      vf:
+      - 128
+      - 128
+run:
+  eval_freq: 100000
+  checkpoint_freq: 200000
+  eval_episodes: 8
