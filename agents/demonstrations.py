@@ -48,7 +48,7 @@ def check(spec: Any, env_id: str, wrappers: list[dict[str, Any]]) -> dict[str, A
     """The hyperparameter entry's `demonstrations` mapping with its defaults, checked (UserError naming the bad
     field); None when the entry has none."""
     from orbit_gym.controllers import CONTROLLERS
-    from orbit_gym.wrappers import WRAPPERS
+    from orbit_gym.wrappers import WRAPPERS, Augmenter
 
     if spec is None:
         return None
@@ -63,8 +63,11 @@ def check(spec: Any, env_id: str, wrappers: list[dict[str, Any]]) -> dict[str, A
         valid = [name for name, cls in CONTROLLERS.items() if env_id in cls.tasks]
         names = ", ".join(valid)
         raise UserError(f"--hyperparams: demonstrations: law must be one of {names} for {env_id} (got {law!r})")
-    if any(WRAPPERS[str(w["name"])].uses == "planner" for w in wrappers):
-        raise UserError("--hyperparams: demonstrations: a residual's action is a correction, not a law's command")
+    acting = [str(w["name"]) for w in wrappers if WRAPPERS[str(w["name"])].action is not Augmenter.action]
+    if acting:  # residual (a correction), along_track (one entry): the policy's action is not the law's command
+        raise UserError(
+            f"--hyperparams: demonstrations: the law's command is not the policy's action behind {acting[0]}"
+        )
     out = {"law": str(law), **DEFAULTS, **{k: v for k, v in spec.items() if k != "law"}}
     for name in ("steps", "epochs", "batch_size"):
         if not isinstance(out[name], int) or out[name] < 1:

@@ -479,11 +479,12 @@ def test_rllib_paths_without_ray_say_what_to_install(tmp_path: Path) -> None:
     assert done.returncode == 2 and "an RLlib checkpoint needs Ray RLlib" in done.stderr, done.stderr
 
 
-def _bc_hyperparams(tmp_path: Path, **demonstrations: object) -> Path:
+def _bc_hyperparams(tmp_path: Path, wrappers: list[dict[str, object]] | None = None, **demonstrations: object) -> Path:
     import yaml
 
     entry = yaml.safe_load((ROOT / "agents" / "hyperparams" / "bc_ppo.yml").read_text())["SlotKeep-v1"]
     entry["demonstrations"] = {**entry["demonstrations"], **demonstrations}
+    entry["wrappers"] = entry["wrappers"] + (wrappers or [])
     entry["learning_rate"] = "lin_0.0001"
     path = tmp_path / "bc.yml"
     path.write_text(yaml.safe_dump({"SlotKeep-v1": entry}))
@@ -518,8 +519,9 @@ def test_a_policy_started_from_demonstrations_clones_the_law_first(tmp_path: Pat
         ({"steps": 0}, "steps must be an integer >= 1"),
         ({"learning_rate": 2.0}, "learning_rate must be in (0, 1]"),
         ({"speed": 1}, "unknown fields ['speed']"),
+        ({"wrappers": [{"name": "along_track"}]}, "the law's command is not the policy's action behind along_track"),
     ],
-    ids=["wrong-law", "no-steps", "bad-rate", "unknown-field"],
+    ids=["wrong-law", "no-steps", "bad-rate", "unknown-field", "one-entry-action"],
 )
 def test_bad_demonstrations_exit_2_and_write_nothing(tmp_path: Path, change: dict[str, object], message: str) -> None:
     out = tmp_path / "bc"
