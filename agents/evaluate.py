@@ -143,6 +143,11 @@ def load_policy(spec: str, n_envs: int, override: dict[str, Any] | None, notes: 
         normalizer = VecNormalize.load(str(stats), venv)
     except Exception as exc:
         raise UserError(f"--policy {spec!r}: cannot load {stats}: {exc}") from None
+    if model.action_space.shape != venv.action_space.shape:  # a model file away from its run's config.yml
+        raise UserError(
+            f"--policy {spec!r}: the model acts in {model.action_space.shape}, the env (wrappers {wrappers}) in "
+            f"{venv.action_space.shape}: put its run's {CONFIG} (which names its wrappers) beside it"
+        )
     if normalizer.obs_rms.mean.shape != model.observation_space.shape:
         raise UserError(f"--policy {spec!r}: {stats} holds statistics of another observation space")
     normalizer.training = False

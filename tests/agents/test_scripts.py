@@ -161,8 +161,11 @@ def test_evaluate_pairs_each_model_with_its_own_statistics(run_dir: Path, tmp_pa
     refused = _run([*EVALUATE, "--policy", str(lonely / checkpoint.name), "--out", str(tmp_path / "e2")])
     assert refused.returncode == 2 and "ppo_vecnormalize_4096_steps.pkl not found" in refused.stderr
     shutil.copy(run_dir / "checkpoints" / "ppo_vecnormalize_4096_steps.pkl", lonely / "its_stats.pkl")
-    named = _run([*EVALUATE, "--policy", f"{lonely / checkpoint.name}::{lonely / 'its_stats.pkl'}", "--episodes", "1",
-                  "--out", str(tmp_path / "e3")])  # fmt: skip
+    spec = f"{lonely / checkpoint.name}::{lonely / 'its_stats.pkl'}"
+    alone = _run([*EVALUATE, "--policy", spec, "--episodes", "1", "--out", str(tmp_path / "e3")])
+    assert alone.returncode == 2 and "put its run's config.yml (which names its wrappers) beside it" in alone.stderr
+    shutil.copy(run_dir / "config.yml", lonely / "config.yml")  # OrbitKeep-v0's PPO acts behind AlongTrack
+    named = _run([*EVALUATE, "--policy", spec, "--episodes", "1", "--out", str(tmp_path / "e3")])
     assert named.returncode == 0, named.stderr
 
 
