@@ -41,7 +41,8 @@ nav:
   - Home: index.md
   - Getting started: getting-started.md
   - Tasks:
-      - Overview and customising: tasks/index.md
+      - Overview, the shared environment, customising: tasks/index.md
+      - The realistic tasks: tasks/realistic.md
       - OrbitKeep-v0: tasks/OrbitKeep-v0.md
       - OrbitKeepRealistic-v0: tasks/OrbitKeepRealistic-v0.md
       - SlotKeep-v0: tasks/SlotKeep-v0.md
@@ -49,8 +50,10 @@ nav:
       - SlotKeep-v1: tasks/SlotKeep-v1.md
       - Storms as they happen: tasks/storms.md
   - Physics: physics.md
-  - Agents: agents.md
+  - Agents and the benchmark: agents.md
+  - Ray RLlib: rllib.md
   - Performance: performance.md
+  - Development: development.md
   - Examples:
       - examples/index.md
       - The conics: examples/conics.md

@@ -304,6 +304,48 @@ def markdown(env_id: str, task: dict[str, Any], episodes: int, seed: int) -> str
     return "\n".join(lines) + "\n"
 
 
+END_TO_END = {"history", "recurrent"}
+"""what an end-to-end entrant may use: memory, but no filter, planner or demonstrations (DESIGN's labels)"""
+
+
+def _diff(paired: dict[str, Any]) -> str:
+    return f"{paired['mean']:+.1f} [{paired['ci95'][0]:+.1f}, {paired['ci95'][1]:+.1f}]"
+
+
+def headline(results: dict[str, Any]) -> str:
+    """One line per task: the best law, the best learner and the best end-to-end learner, by mean return, with
+    the paired differences the learning bars are about (learner against the best law, end-to-end against the
+    task's dead band)."""
+    lines = [
+        "### Headline",
+        "",
+        "Mean return on the held-out episodes; paired differences per episode, mean [95 % bootstrap CI]; "
+        "end to end: memory allowed, no filter, planner or demonstrations.",
+        "",
+        "| task | best law | best learner (uses) | learner − best law | best end-to-end | end-to-end − dead band |",
+        "|---|---|---|---|---|---|",
+    ]
+    for env_id, task in results["tasks"].items():
+        rows = task["policies"]
+        law = task["best_classical"]
+        trained = {n: r for n, r in rows.items() if r["kind"] == "trained"}
+        if not trained:
+            continue
+        best = max(trained, key=lambda n: trained[n]["return_mean"])
+        e2e = {n: r for n, r in trained.items() if set(r["uses"]) <= END_TO_END}
+        band = "slot_deadband" if task["slot"] else "deadband"
+        cells = [f"`{law}` {rows[law]['return_mean']:.1f}",
+                 f"`{best}` ({', '.join(trained[best]['uses']) or '—'}) {trained[best]['return_mean']:.1f}",
+                 _diff(trained[best]["paired"][law])]  # fmt: skip
+        if e2e:
+            top = max(e2e, key=lambda n: e2e[n]["return_mean"])
+            cells += [f"`{top}` {e2e[top]['return_mean']:.1f}", f"{_diff(e2e[top]['paired'][band])} vs `{band}`"]
+        else:
+            cells += ["—", "—"]
+        lines.append(f"| {env_id} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
 def _span(q: dict[str, float], fmt: str) -> str:
     return f"{q['min']:{fmt}} .. {q['max']:{fmt}} (median {q['median']:{fmt}})"
 
@@ -412,7 +454,7 @@ def main(argv: list[str] | None = None) -> int:
         command = "python agents/benchmark.py" + (" --quick" if args.quick else "")
         command += "".join(f" --shift {name}" for name in shifts) + " --out DIR"
         head = f"Made by `{command}` in {results['seconds']:.0f} s.\n\n"
-        (staging / "results.md").write_text(head + "\n".join(sections))
+        (staging / "results.md").write_text(head + "\n".join([headline(results), *sections]))
         (staging / "results.json").write_text(json.dumps(results, indent=1))
         publish(staging, args.out, "results.json")
     finally:

@@ -10,6 +10,8 @@ build runs.
 - `<!-- readme: HEADING -->` in a page is replaced by that section of
   README.md (one source for the text both show), its headings moved down to
   fit and its images copied into the site.
+- `<!-- benchmark -->` is replaced by the published benchmark's tables
+  (`agents/pretrained/benchmark/results.md`) and its performance profiles.
 """
 
 from __future__ import annotations
@@ -168,7 +170,17 @@ def on_files(files: Files, config: Any) -> Files:
         _add(files, config, f"tasks/{env_id}.md", content=task_page(env_id, target, controller))
     for image in re.findall(r"!\[[^\]]*\]\(([^)]+\.png)\)", (ROOT / "README.md").read_text()):
         _add(files, config, f"readme/{image}", path=ROOT / image)
+    for image in sorted(BENCHMARK.parent.glob("*.png")):
+        _add(files, config, f"benchmark/{image.name}", path=image)
     return files
+
+
+def benchmark_tables(up: str) -> str:
+    """The published benchmark's tables, then each task's performance profile."""
+    text = BENCHMARK.read_text().split("\n\n", 1)[1].strip()  # without the "Made by" line the page states
+    profiles = [f"![performance profiles, {p.stem[: -len('_profile')]}]({up}benchmark/{p.name})"
+                for p in sorted(BENCHMARK.parent.glob("*_profile.png"))]  # fmt: skip
+    return text + "\n\n" + "\n".join(profiles)
 
 
 def readme_section(heading: str, depth: int) -> str:
@@ -210,4 +222,5 @@ def on_page_markdown(markdown: str, page: Any, config: Any, files: Files) -> str
         text = readme_section(m.group(2).strip(), int(m.group(1) or 2))
         return re.sub(r"!\[([^\]]*)\]\(([^)]+\.png)\)", rf"![\1]({up}readme/\2)", text)
 
+    markdown = markdown.replace("<!-- benchmark -->", benchmark_tables(up))
     return re.sub(r"<!-- readme(?::(\d))?: (.*?) -->", include, markdown)

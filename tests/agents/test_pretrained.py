@@ -55,10 +55,16 @@ def test_train_pretrained_retrains_what_is_shipped() -> None:
 
 
 def test_the_readme_publishes_the_benchmark_table() -> None:
+    """The README's headline is the published one, which is what the published results say; the docs' agents
+    page takes every published table from results.md itself (docs/hooks.py)."""
+    from benchmark import headline
+
     table = (PRETRAINED / "benchmark" / "results.md").read_text()
-    readme = (ROOT / "README.md").read_text()
-    for section in table.split("### ")[1:]:
-        assert section.strip() in readme, section.splitlines()[0]
+    published = headline(json.loads(PUBLISHED.read_text()))
+    assert published in table
+    body = published.split("\n", 2)[2].strip()  # without its heading
+    assert body in (ROOT / "README.md").read_text()
+    assert "<!-- benchmark -->" in (ROOT / "docs" / "agents.md").read_text()
 
 
 @pytest.mark.slow

@@ -397,6 +397,7 @@ def test_benchmark_under_a_shift_reports_each_policys_loss(tiny_runs: Path, tmp_
             assert abs(nominal - row["return_mean"] - row["loss_mean"]) < 1e-6 * max(1.0, abs(nominal)), name
     text = (out / "results.md").read_text()
     assert "### SlotKeep-v0 under shift" in text and "| residual_ppo | planner |" in text
+    assert "### Headline" in text and "| SlotKeep-v0 | `slot_" in text  # the README's table, from this run
 
 
 @pytest.mark.slow
