@@ -16,6 +16,8 @@ vecnormalize.pkl, best_vecnormalize.pkl, the checkpoint's own file), or
 with the file named after `::` (`--policy MODEL.zip::STATS.pkl`). An RLlib
 run folder (agents/train_rllib.py's: its checkpoint/) or an RLlib checkpoint
 folder runs its module's deterministic action (needs the rllib extra).
+Load only runs you trust: a model.zip, a VecNormalize .pkl and an RLlib
+checkpoint are pickled Python, which runs code as it loads.
 
 Each trained policy is evaluated in the env it was trained for (the env
 kwargs in its run's config.yml); the controllers in that env too when all
