@@ -6,7 +6,8 @@ change to `envs/layout.py` alone, `envs/tasks/slot.py`'s cached kernels still
 held the old slot indices (seen here as an IndexError inside the step; it
 could as well be a silently wrong number). A `git pull` or an editable
 install changes only some files, so this happens to developers. At import,
-the package hashes its own sources (with the Python and numba versions); when
+the package hashes its own sources (with the Python and numba versions; not
+the few modules no kernel reads, `NO_KERNELS`); when
 the digest differs from the one stored beside the cache, it deletes the
 package's cached kernels (`.nbi`, `.nbc`, wherever numba's locators put them)
 before anything loads one, and stores the new digest. An unchanged package
@@ -26,12 +27,22 @@ STAMP = "orbit_gym-sources.sha256"
 """the digest's file, in the cache folder of the package's __init__.py"""
 
 
+NO_KERNELS = ("wrappers.py", "render.py", "sb3.py", "rllib.py", "_registration.py")
+"""the package's modules that hold no numba kernel and that no kernel reads (`tests/test_cache.py` checks
+both): editing them keeps the cache"""
+
+
+def kernel_sources() -> list[Path]:
+    """The package's .py files a cached kernel may depend on: all of them but NO_KERNELS."""
+    return sorted(p for p in PACKAGE.rglob("*.py") if p.relative_to(PACKAGE).as_posix() not in NO_KERNELS)
+
+
 def sources_digest() -> str:
-    """SHA-256 of every .py file of the package (paths and contents), the Python and the numba version."""
+    """SHA-256 of `kernel_sources()` (paths and contents), the Python and the numba version."""
     import numba
 
     h = hashlib.sha256(f"{sys.version_info[:2]} numba {numba.__version__}".encode())
-    for path in sorted(PACKAGE.rglob("*.py")):
+    for path in kernel_sources():
         h.update(str(path.relative_to(PACKAGE)).encode())
         h.update(path.read_bytes())
     return h.hexdigest()
@@ -82,24 +93,40 @@ def refresh_numba_cache() -> bool:
 _ANNOUNCED = False
 
 
-def announce_compile(kernel: str) -> None:
+def _has_variant(kernel: str, full: bool | None) -> bool | None:
+    """Whether numba's cache index of `kernel` holds the compile for `full` (its last argument), None when the
+    index cannot be read (numba's internals: `FunctionCache._cache_file`, keys whose first item is the
+    signature)."""
+    try:
+        from numba import types
+
+        from orbit_gym.envs import kernel as kernels
+
+        index = getattr(kernels, kernel)._cache._cache_file._load_index()
+        return any(isinstance(key[0][-1], types.NoneType) == (full is None) for key in index)
+    except Exception:
+        return None
+
+
+def announce_compile(kernel: str, full: bool | None = True) -> None:
     """Say once per process, on stderr, that the step kernels are about to compile, when numba has no cache of
-    `kernel` (a function of `orbit_gym/envs/kernel.py`, e.g. "step_one"): a first run otherwise sits silent for
-    minutes."""
+    `kernel` (a function of `orbit_gym/envs/kernel.py`, e.g. "step_one") for the machinery `full`
+    (`kernel.machinery`): a first run otherwise sits silent for half a minute."""
     global _ANNOUNCED
     if _ANNOUNCED or os.environ.get("NUMBA_DISABLE_JIT") == "1":
         return
     folder = _cache_folder(PACKAGE / "envs" / "kernel.py")
-    if folder is not None and any(folder.glob(f"kernel.{kernel}-*.nbi")):
+    if folder is not None and any(folder.glob(f"kernel.{kernel}-*.nbi")) and _has_variant(kernel, full) is not False:
         return
     _ANNOUNCED = True
     where = f"cached in {folder}" if folder is not None else "not cached: no writable cache folder"
+    what = "the ideal task's kernels" if full is None else "the simulation kernels"
     print(
-        f"orbit_gym: compiling the simulation kernels (numba), about 2 minutes on two cores; "
+        f"orbit_gym: compiling {what} (numba), about half a minute on two cores; "
         f"once: they are {where} for the next runs",
         file=sys.stderr,
         flush=True,
     )
 
 
-__all__ = ["announce_compile", "refresh_numba_cache", "sources_digest"]
+__all__ = ["NO_KERNELS", "announce_compile", "kernel_sources", "refresh_numba_cache", "sources_digest"]

@@ -3,6 +3,7 @@ itself only sees a change in a kernel's own file), an unchanged package keeps th
 
 from __future__ import annotations
 
+import ast
 import os
 import shutil
 import subprocess
@@ -33,6 +34,10 @@ def test_a_changed_source_clears_the_cached_kernels_and_an_unchanged_one_keeps_t
         path.write_bytes(b"a kernel compiled against these sources")
     _import(tmp_path)
     assert all(p.is_file() for p in kept)  # nothing changed: the cache stays
+    wrappers = copy / "wrappers.py"
+    wrappers.write_text(wrappers.read_text() + "\n# a change no kernel reads\n")
+    _import(tmp_path)
+    assert all(p.is_file() for p in kept)  # outside the digest (NO_KERNELS): the cache stays
     digest = stamp.read_text()
     layout = copy / "envs" / "layout.py"
     layout.write_text(layout.read_text() + "\n# a changed constant elsewhere\n")
@@ -41,18 +46,46 @@ def test_a_changed_source_clears_the_cached_kernels_and_an_unchanged_one_keeps_t
     assert stamp.read_text() != digest
 
 
+def test_the_modules_outside_the_digest_hold_no_kernel_and_no_kernel_module_imports_them() -> None:
+    """Editing wrappers.py, render.py or a bridge keeps the cache; that is safe while they compile nothing and
+    no module with a kernel imports them."""
+    from orbit_gym._cache import NO_KERNELS, kernel_sources
+
+    outside = {name[:-3] for name in NO_KERNELS}
+    for name in NO_KERNELS:
+        assert "njit" not in (PACKAGE / name).read_text(), name
+    kernel_modules = [p for p in kernel_sources() if "@njit" in p.read_text()]
+    assert len(kernel_modules) > 10
+    for path in kernel_modules:
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.ImportFrom):
+                names = [*(node.module or "").split("."), *(a.name for a in node.names)]
+            elif isinstance(node, ast.Import):
+                names = [part for a in node.names for part in a.name.split(".")]
+            else:
+                continue
+            assert not outside & set(names), (path, names)
+
+
 @pytest.mark.slow
 def test_a_first_compile_says_so_once_on_stderr_and_a_cached_run_is_silent(tmp_path: Path) -> None:
-    """A fresh interpreter with an empty NUMBA_CACHE_DIR: the first env says it compiles, once; the next process,
-    which finds the cache, says nothing."""
-    code = (
-        "import gymnasium as gym, numpy as np, orbit_gym\n"
-        "env = gym.make('OrbitKeep-v0'); env.reset(seed=0); env.step(np.zeros(3, np.float32))\n"
-        "gym.make('OrbitKeep-v0')\n"
-    )
+    """Fresh interpreters sharing one empty NUMBA_CACHE_DIR: the first env of a kind of kernel says it compiles,
+    once; the next process of that kind, which finds the cache, says nothing. The ideal task's kernels
+    (`kernel.machinery` None) are their own compile, so the first realistic task still announces its own."""
     env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "numba")}
-    first = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
-    assert first.stderr.count("orbit_gym: compiling the simulation kernels") == 1, first.stderr
-    assert str(tmp_path / "numba") in first.stderr
-    second = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
-    assert "compiling" not in second.stderr, second.stderr
+
+    def first_step(env_id: str) -> str:
+        code = (
+            "import gymnasium as gym, numpy as np, orbit_gym\n"
+            f"env = gym.make({env_id!r}); env.reset(seed=0); env.step(np.zeros(3, np.float32))\n"
+            f"gym.make({env_id!r})\n"
+        )
+        return subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True).stderr
+
+    first = first_step("OrbitKeep-v0")
+    assert first.count("orbit_gym: compiling the ideal task's kernels") == 1, first
+    assert str(tmp_path / "numba") in first
+    assert "compiling" not in first_step("OrbitKeep-v0")
+    realistic = first_step("OrbitKeepRealistic-v1")
+    assert realistic.count("orbit_gym: compiling the simulation kernels") == 1, realistic
+    assert "compiling" not in first_step("SlotKeep-v0")  # the same kernels as every realistic task

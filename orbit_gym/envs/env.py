@@ -74,7 +74,7 @@ class TaskEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         self.render_mode = render_mode
         self.config = self.task.config_class.from_kwargs(**kwargs)
         self._packed = self.task.pack(self.config)
-        announce_compile("step_one")
+        announce_compile("step_one", self._packed.full)
         p = self._packed
         self._cfg, self._table = p.cfg, p.table
         self.action_space = spaces.Box(-1.0, 1.0, (3,), np.float32)
@@ -100,7 +100,17 @@ class TaskEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         draws = draw_scenario(self.np_random, self.config, pinned)
         p = self._packed
         reset_one(
-            self._sim, self._cfg, draws, self._table, self._eph, p.w_by_time, p.ao_shape, p.daily, self._obs, self._info
+            self._sim,
+            self._cfg,
+            draws,
+            self._table,
+            self._eph,
+            p.w_by_time,
+            p.ao_shape,
+            p.daily,
+            self._obs,
+            self._info,
+            p.full,
         )
         self._steps = 0
         self._has_reset = True
@@ -116,7 +126,17 @@ class TaskEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         act = as_actions(action, (3,), check_finite=False)
         p = self._packed
         code = step_one(
-            self._sim, act, self._cfg, self._table, self._eph, p.w_by_time, p.ao_shape, p.daily, self._obs, self._info
+            self._sim,
+            act,
+            self._cfg,
+            self._table,
+            self._eph,
+            p.w_by_time,
+            p.ao_shape,
+            p.daily,
+            self._obs,
+            self._info,
+            p.full,
         )
         if code != OK:
             raise ValueError(f"action: must be finite, got {action!r}; the state is unchanged")

@@ -9,6 +9,14 @@ estimate (`sensors`), then the task's observation, reward and termination
 (`tasks.band`, `tasks.slot`, chosen by cfg[C_TASK]), writing into
 preallocated arrays, so the Python env classes only move scalars. No
 gymnasium here.
+
+The last argument of every kernel, `full` (`machinery(cfg)`), is None for a
+scenario without the realistic machinery: numba then compiles a kernel of its
+own with every `full is not None` branch removed before typing (calendar rows,
+power, outages, the spacecraft's observation, the slot), in ~11 s instead of
+~23 s, and caches both. A constant argument is passed as a plain type
+(`np.bool_(True)`, `np.int64(n)`), not a literal: numba compiles a separate
+specialisation for each literal value.
 """
 
 from __future__ import annotations
@@ -126,7 +134,7 @@ def place_on_orbit(
 
 @njit(cache=True, error_model="numpy")
 def _finish(  # type: ignore[no-untyped-def]
-    sim, cfg, table, eph, daily, step_dv: float, fell: bool, obs, info, resetting: bool
+    sim, cfg, table, eph, daily, step_dv: float, fell, obs, info, resetting, full
 ) -> None:
     """Observation, info and reward of the state `sim` has reached (after a step or a reset)."""
     p = cfg[C_PARAMS:]
@@ -134,19 +142,20 @@ def _finish(  # type: ignore[no-untyped-def]
     noisy = sensors.estimate(sim, cfg, est)
     a_true = zonal_energy_sma(sim[0:6], p)
     a_obs = zonal_energy_sma(est, p) if noisy else a_true
-    task = int(cfg[C_TASK])
+    # numba prunes a branch on `full is None` before typing, not one on a variable: each slot branch names both
+    slot_task = full is not None and int(cfg[C_TASK]) == TASK_SLOT
     if resetting:
         sim[S_A_PREV] = a_obs
-        if task == TASK_SLOT:
+        if full is not None and slot_task:
             sim[S_SLOT_PREV] = slot.slot_error(sim[S_REF : S_REF + 6], est)
-    if task == TASK_SLOT:
+    if full is not None and slot_task:
         s_obs, e_obs = slot.observe(sim, cfg, est, a_obs, obs)
         sim[S_SLOT_PREV] = s_obs
         n_task = slot.N_OBS
     else:
         e_obs = band.observe(sim, cfg, est, a_obs, obs)
         n_task = band.N_OBS
-    if cfg[C_OBSERVE_SPACECRAFT] != 0.0:
+    if full is not None and cfg[C_OBSERVE_SPACECRAFT] != 0.0:
         sensors.observe_spacecraft(sim, cfg, est, eph, daily, cfg[C_FIRST_DAY], obs, n_task)
         if cfg[C_FORECAST] != 0.0:
             sensors.observe_forecast(sim, daily, cfg[C_FIRST_DAY], obs, n_task + N_SPACECRAFT_OBS)
@@ -165,7 +174,8 @@ def _finish(  # type: ignore[no-untyped-def]
     info[I_STEP_DV] = step_dv
     info[I_RHO] = sim[S_RHO]
     info[I_ECC] = e_obs if not noisy else rv2coe(x, y, z, sim[3], sim[4], sim[5], cfg[C_MU])[2]
-    if cfg[C_OBSERVE_SPACECRAFT] != 0.0:  # the realistic tasks' keys (OrbitKeep-v0 does not report them)
+    # the realistic tasks' keys (OrbitKeep-v0 does not report them)
+    if full is not None and cfg[C_OBSERVE_SPACECRAFT] != 0.0:
         info[I_SUNLIT] = 1.0 if sim[S_SUNLIT] >= 0.5 else 0.0
         fm = spacecraft.force_model(cfg, sim, 0.0)
         info[I_DENSITY] = sim[S_RHO] * model_density(x, y, z, r, 1.0 / r, fm, table, sim[S_TIME], eph)
@@ -175,12 +185,12 @@ def _finish(  # type: ignore[no-untyped-def]
     if resetting:
         for k in (I_R_IN, I_R_TRACK, I_R_PROP, I_R_TERM, I_REWARD, I_TERMINATED):
             info[k] = 0.0
-        if task == TASK_SLOT:
+        if full is not None and slot_task:
             slot.reward(sim, cfg, a_true, 0.0, False, info)
             for k in (I_R_IN, I_R_TRACK, I_R_PROP, I_R_TERM):
                 info[k] = 0.0
         return
-    if task == TASK_SLOT:
+    if full is not None and slot_task:
         terminated = slot.reward(sim, cfg, a_true, step_dv, fell, info)
     else:
         terminated = band.reward(cfg, a_true, step_dv, fell, info)
@@ -190,9 +200,10 @@ def _finish(  # type: ignore[no-untyped-def]
 
 @njit(cache=True, error_model="numpy")
 def reset_one(  # type: ignore[no-untyped-def]
-    sim, cfg, draws, table, eph, w_by_time, ao_shape, daily, obs, info
+    sim, cfg, draws, table, eph, w_by_time, ao_shape, daily, obs, info, full
 ) -> None:
-    """Start an episode from `draws` (layout.D_*): a near-circular orbit whose tracked sma is target + offset."""
+    """Start an episode from `draws` (layout.D_*): a near-circular orbit whose tracked sma is target + offset.
+    `full`: `machinery(cfg)`."""
     a_goal = cfg[C_A_TARGET] + draws[D_OFFSET]
     place_on_orbit(sim[0:6], cfg, a_goal, draws[D_ECC], draws[D_RAAN], draws[D_ARGP], draws[D_ARG_LAT])
     sim[S_MASS] = cfg[C_WET]
@@ -211,22 +222,25 @@ def reset_one(  # type: ignore[no-untyped-def]
     sim[S_ERR_K] = spacecraft.NO_WINDOW  # the density error starts afresh at the first row
     sim[S_ERR_Z] = 0.0
     sim[S_OUT_START] = sim[S_OUT_END] = math.inf
-    if cfg[C_OUT_RATE] > 0.0:
+    if full is not None and cfg[C_OUT_RATE] > 0.0:
         spacecraft.schedule_outage(sim, cfg, 0.0)
-    if int(cfg[C_TASK]) == TASK_SLOT:
+    if full is not None and int(cfg[C_TASK]) == TASK_SLOT:
         # the slot: on the circular target orbit in the satellite's plane, D_SLOT behind the satellite
         lag = draws[D_SLOT] / cfg[C_A_TARGET]
         place_on_orbit(sim[S_REF : S_REF + 6], cfg, cfg[C_A_TARGET], 0.0, draws[D_RAAN], 0.0, draws[D_ARG_LAT] - lag)
-    spacecraft.refresh_window(sim, eph, cfg, w_by_time, ao_shape, daily, 0.0)
-    sim[S_SUNLIT] = spacecraft.sunlight(sim, sim[0:6], 0.0, cfg, eph)
-    _finish(sim, cfg, table, eph, daily, 0.0, False, obs, info, True)
+    if full is not None:
+        spacecraft.refresh_window(sim, eph, cfg, w_by_time, ao_shape, daily, 0.0)
+    sim[S_SUNLIT] = spacecraft.sunlight(sim, sim[0:6], 0.0, cfg, eph) if full is not None else 1.0
+    # typed, not literal: numba compiles a specialisation per literal argument
+    _finish(sim, cfg, table, eph, daily, 0.0, np.bool_(False), obs, info, np.bool_(True), full)
 
 
 @njit(cache=True, error_model="numpy")
 def step_one(  # type: ignore[no-untyped-def]
-    sim, action, cfg, table, eph, w_by_time, ao_shape, daily, obs, info
+    sim, action, cfg, table, eph, w_by_time, ao_shape, daily, obs, info, full
 ) -> int:
-    """Advance one decision interval under `action` (3,); returns OK, or NONFINITE_ACTION with `sim` untouched."""
+    """Advance one decision interval under `action` (3,); returns OK, or NONFINITE_ACTION with `sim` untouched.
+    `full`: `machinery(cfg)`."""
     u0, u1, u2 = action[0], action[1], action[2]
     if not (math.isfinite(u0) and math.isfinite(u1) and math.isfinite(u2)):
         return NONFINITE_ACTION
@@ -236,17 +250,17 @@ def step_one(  # type: ignore[no-untyped-def]
     if norm > 1.0:
         u0, u1, u2 = u0 / norm, u1 / norm, u2 / norm
     t_start = sim[S_TIME]
-    step_dv, fell, taken = spacecraft.advance(sim, u0, u1, u2, cfg, table, eph, w_by_time, ao_shape, daily)
-    sim[S_SUNLIT] = spacecraft.sunlight(sim, sim[0:6], sim[S_TIME], cfg, eph)
-    if int(cfg[C_TASK]) == TASK_SLOT:
+    step_dv, fell, taken = spacecraft.advance(sim, u0, u1, u2, cfg, table, eph, w_by_time, ao_shape, daily, full)
+    sim[S_SUNLIT] = spacecraft.sunlight(sim, sim[0:6], sim[S_TIME], cfg, eph) if full is not None else 1.0
+    if full is not None and int(cfg[C_TASK]) == TASK_SLOT:
         slot.move_slot(sim, cfg, table, eph, t_start, taken)
-    _finish(sim, cfg, table, eph, daily, step_dv, fell, obs, info, False)
+    _finish(sim, cfg, table, eph, daily, step_dv, fell, obs, info, np.bool_(False), full)
     return OK
 
 
 @njit(cache=True, parallel=True)
 def step_batch(  # type: ignore[no-untyped-def]
-    sim, actions, active, cfg, table, eph, w_by_time, ao_shape, daily, obs, info, parallel: bool
+    sim, actions, active, cfg, table, eph, w_by_time, ao_shape, daily, obs, info, parallel: bool, full
 ) -> None:
     """`step_one` on every row with `active[i]` (actions checked finite by the caller).
 
@@ -258,21 +272,36 @@ def step_batch(  # type: ignore[no-untyped-def]
     if parallel:
         for i in prange(n):
             if active[i]:
-                step_one(sim[i], actions[i], cfg, table, eph[i], w_by_time, ao_shape, daily, obs[i], info[i])
+                step_one(sim[i], actions[i], cfg, table, eph[i], w_by_time, ao_shape, daily, obs[i], info[i], full)
     else:
         for i in range(n):
             if active[i]:
-                step_one(sim[i], actions[i], cfg, table, eph[i], w_by_time, ao_shape, daily, obs[i], info[i])
+                step_one(sim[i], actions[i], cfg, table, eph[i], w_by_time, ao_shape, daily, obs[i], info[i], full)
 
 
 @njit(cache=True)
 def reset_rows(  # type: ignore[no-untyped-def]
-    sim, rows, cfg, draws, table, eph, w_by_time, ao_shape, daily, obs, info
+    sim, rows, cfg, draws, table, eph, w_by_time, ao_shape, daily, obs, info, full
 ) -> None:
     """`reset_one` on sim[rows[k]] with draws[k]."""
     for k in range(rows.shape[0]):
         i = rows[k]
-        reset_one(sim[i], cfg, draws[k], table, eph[i], w_by_time, ao_shape, daily, obs[i], info[i])
+        reset_one(sim[i], cfg, draws[k], table, eph[i], w_by_time, ao_shape, daily, obs[i], info[i], full)
+
+
+def machinery(cfg: NDArray[np.float64]) -> bool | None:
+    """The kernels' `full` argument for scenario `cfg`: None when it uses none of the realistic machinery (the
+    calendar's Sun, Moon and NRLMSIS rows, the spacecraft's observation and forecast, power, outages, the
+    slot), else True.
+
+    numba compiles a kernel per argument type and drops every `full is not None` branch from the None one
+    before typing it, so the ideal task compiles (and caches) about half of what the realistic ones do. The
+    two give the same results, bit for bit, wherever None is chosen (`tests/envs/test_machinery.py`).
+    """
+    realistic = (C_EPHEMERIS, C_OBSERVE_SPACECRAFT, C_FORECAST, C_SOLAR_W, C_OUT_RATE)
+    if int(cfg[C_TASK]) == TASK_SLOT or any(cfg[k] != 0.0 for k in realistic):
+        return True
+    return None
 
 
 def evaluations_per_step(cfg: NDArray[np.float64]) -> float:
@@ -288,4 +317,4 @@ def evaluations_per_step(cfg: NDArray[np.float64]) -> float:
     return cfg[C_NSUB] * per_substep * weight + 10.0
 
 
-__all__ = ["evaluations_per_step", "place_on_orbit", "reset_one", "reset_rows", "step_batch", "step_one"]
+__all__ = ["evaluations_per_step", "machinery", "place_on_orbit", "reset_one", "reset_rows", "step_batch", "step_one"]

@@ -65,7 +65,7 @@ class TaskVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDArray[
             raise ValueError(f"render_mode: must be None or 'rgb_array' for the vector env (got {render_mode!r})")
         self.config = self.task.config_class.from_kwargs(**kwargs)
         self._packed = p = self.task.pack(self.config)
-        announce_compile("step_batch")
+        announce_compile("step_batch", self._packed.full)
         self._cfg, self._table = p.cfg, p.table
         self._parallel = run_parallel(int(num_envs), evaluations_per_step(self._cfg))
         if max_episode_steps is not None and (
@@ -165,6 +165,7 @@ class TaskVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDArray[
                 self._obs,
                 self._info,
                 self._parallel,
+                p.full,
             )
         self._steps += active
         rewards = np.where(active, self._info[:, I_REWARD], 0.0)
@@ -206,6 +207,7 @@ class TaskVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], NDArray[
             p.daily,
             self._obs,
             self._info,
+            p.full,
         )
         self._steps[rows] = 0
         if self.render_mode:

@@ -25,6 +25,7 @@ constant within it, so the fixed-step integrator sees a smooth force):
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 from numba import njit
@@ -200,7 +201,8 @@ def refresh_window(
         s = int(shift)
         keep = n - s
         for j in range(keep):
-            eph[j, :] = eph[j + s, :]
+            for c in range(eph.shape[1]):  # element by element: a slice assignment compiles numba's
+                eph[j, c] = eph[j + s, c]  # shape-mismatch error path, ~2 s of every first compile
     for j in range(keep, n):
         _fill_row(sim, eph[j], k0 + j, cfg, w_by_time, ao_shape, daily)
     sim[S_EPH_K] = k0
@@ -278,12 +280,15 @@ def advance(
     w_by_time: NDArray[np.float64],
     ao_shape: NDArray[np.float64],
     daily: NDArray[np.float64],
+    full: Any,
 ) -> tuple[float, bool, int]:
     """One decision interval under the RTN command (u0, u1, u2) (clipped, |u| <= 1): returns (delta-v
     delivered [m/s], whether the satellite fell below the floor, integrator steps taken). Updates the
     state, mass, time, battery, delta-v and drag delta-v sums and the last applied thrust in `sim`, and
-    moves the ephemeris window along (`refresh_window`, each substep: a decision may be hours long)."""
-    refresh_window(sim, eph, cfg, w_by_time, ao_shape, daily, sim[S_TIME])
+    moves the ephemeris window along (`refresh_window`, each substep: a decision may be hours long). `full`:
+    `kernel.machinery(cfg)` (None leaves the calendar, power and outages out of the compiled code)."""
+    if full is not None:
+        refresh_window(sim, eph, cfg, w_by_time, ao_shape, daily, sim[S_TIME])
     norm = math.sqrt(u0 * u0 + u1 * u1 + u2 * u2)
     if norm < cfg[C_MIN_THROTTLE]:
         norm = 0.0
@@ -300,7 +305,7 @@ def advance(
     rho = sim[S_RHO]
     floor = cfg[C_R_FLOOR] - cfg[C_RE]
     no_floor = -cfg[C_RE]  # integrate checks only for NaN: the floor is checked here, step by step
-    power = cfg[C_SOLAR_W] > 0.0
+    power = full is not None and cfg[C_SOLAR_W] > 0.0
     simple = cfg[C_EPHEMERIS] == 0.0 and params(cfg)[P_ZONAL] == 2.0
     y = sim[0:6]
     m = sim[S_MASS]
@@ -318,12 +323,12 @@ def advance(
     taken = 0
     for k in range(n_sub):
         t = t_start + k * h
-        if k > 0:
+        if full is not None and k > 0:
             refresh_window(sim, eph, cfg, w_by_time, ao_shape, daily, t)
         f = norm
-        if f > 0.0 and _in_outage(sim, cfg, t):
+        if full is not None and f > 0.0 and _in_outage(sim, cfg, t):
             f = 0.0
-        if power:
+        if full is not None and power:
             p_sun = cfg[C_SOLAR_W] * sunlight(sim, y, t, cfg, eph)
             if f > 0.0:
                 budget = sim[S_BATTERY] - cfg[C_BATTERY_MIN_J] + (p_sun - cfg[C_BUS_W]) * h

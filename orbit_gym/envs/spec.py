@@ -11,6 +11,7 @@ from orbit_gym.physics.nrlmsis import fit_arrays
 
 from . import sensors
 from .config import OrbitKeepConfig, RealisticConfig, RealisticV1Config, SlotKeepConfig, SlotKeepV1Config
+from .kernel import machinery
 from .layout import (
     I_ALT,
     I_AVAILABLE,
@@ -116,6 +117,7 @@ class TaskSpec:
             np.array(low, dtype=np.float32),
             np.array(high, dtype=np.float32),
             horizon_steps(config),
+            machinery(cfg),
         )
 
 
@@ -133,6 +135,8 @@ class Packed:
     obs_high: NDArray[np.float32]
     horizon: int
     """episode length in decision steps: the env truncates there"""
+    full: bool | None
+    """the kernels' last argument, `kernel.machinery(cfg)`: None compiles the ideal task without the rest"""
 
     @property
     def n_obs(self) -> int:

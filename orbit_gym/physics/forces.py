@@ -282,7 +282,7 @@ def _third_body(
     return mu_b * (dx / d3 - sx / s3), mu_b * (dy / d3 - sy / s3), mu_b * (dz / d3 - sz / s3)
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")  # not inlined: see `third_bodies_and_radiation`
 def _higher_zonals(x: float, y: float, z: float, inv_r: float, fm: tuple[float, ...]) -> tuple[float, float, float]:
     """J3..J(degree) accelerations [m/s^2] by the Legendre recurrences (module docstring)."""
     u = z * inv_r
@@ -307,7 +307,49 @@ def _higher_zonals(x: float, y: float, z: float, inv_r: float, fm: tuple[float, 
     return ax, ay, az
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
+def third_bodies_and_radiation(
+    x: float,
+    y: float,
+    z: float,
+    ax: float,
+    ay: float,
+    az: float,
+    t: float,
+    fm: tuple[float, ...],
+    eph: NDArray[np.float64],
+) -> tuple[float, float, float]:
+    """(ax, ay, az) [m/s^2] plus the Sun's and the Moon's attraction and radiation pressure at ECI (x, y, z) [m],
+    time `t` [s] (`acceleration` documents the models), added in `acceleration`'s order.
+
+    Not inlined, like `_higher_zonals`: the integrators inline `acceleration` at every stage, and these
+    forces, compiled once and called only by a force model that has them, would otherwise multiply numba's
+    compile time for every task, the ideal one included.
+    """
+    sx, sy, sz, mx, my, mz = body_positions(t, fm, eph)
+    if fm[F_MU_SUN] != 0.0:
+        bx, by, bz = _third_body(x, y, z, sx, sy, sz, fm[F_MU_SUN])
+        ax += bx
+        ay += by
+        az += bz
+    if fm[F_MU_MOON] != 0.0:
+        bx, by, bz = _third_body(x, y, z, mx, my, mz, fm[F_MU_MOON])
+        ax += bx
+        ay += by
+        az += bz
+    if fm[F_SRP] != 0.0:
+        nu = shadow_kernel(x, y, z, sx, sy, sz)
+        if nu > 0.0:
+            dx, dy, dz = x - sx, y - sy, z - sz
+            d2 = dx * dx + dy * dy + dz * dz
+            g = fm[F_SRP] * nu * AU * AU / (d2 * math.sqrt(d2))
+            ax += g * dx
+            ay += g * dy
+            az += g * dz
+    return ax, ay, az
+
+
+@njit(cache=True, error_model="numpy")
 def acceleration(
     x: float,
     y: float,
@@ -362,26 +404,7 @@ def acceleration(
         az += c * uz
 
     if fm[F_MU_SUN] != 0.0 or fm[F_MU_MOON] != 0.0 or fm[F_SRP] != 0.0:
-        sx, sy, sz, mx, my, mz = body_positions(t, fm, eph)
-        if fm[F_MU_SUN] != 0.0:
-            bx, by, bz = _third_body(x, y, z, sx, sy, sz, fm[F_MU_SUN])
-            ax += bx
-            ay += by
-            az += bz
-        if fm[F_MU_MOON] != 0.0:
-            bx, by, bz = _third_body(x, y, z, mx, my, mz, fm[F_MU_MOON])
-            ax += bx
-            ay += by
-            az += bz
-        if fm[F_SRP] != 0.0:
-            nu = shadow_kernel(x, y, z, sx, sy, sz)
-            if nu > 0.0:
-                dx, dy, dz = x - sx, y - sy, z - sz
-                d2 = dx * dx + dy * dy + dz * dz
-                g = fm[F_SRP] * nu * AU * AU / (d2 * math.sqrt(d2))
-                ax += g * dx
-                ay += g * dy
-                az += g * dz
+        ax, ay, az = third_bodies_and_radiation(x, y, z, ax, ay, az, t, fm, eph)
 
     if t0 != 0.0 or t1 != 0.0 or t2 != 0.0:
         if thrust_rtn:

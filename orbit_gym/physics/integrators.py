@@ -237,9 +237,13 @@ def integrate(
     table of `forces.body_positions`. Stops after the first step that ends below the altitude `floor` [m]
     (`forces.above_floor`) or at a NaN position; `floor` = -R disables the floor, not the NaN check.
     """
+    # numba types a constant argument as a literal and compiles a specialisation per literal: pass the
+    # integrators plain types, so a call with n_steps=1 and one with a variable share one compiled method
+    n = np.int64(n_steps)
+    rtn = np.bool_(thrust_rtn)
     if method == RK4:
-        return _rk4(y, n_steps, h, t, fm, table, rho_scale, t0, t1, t2, thrust_rtn, floor, eph)
-    return _dop853(y, n_steps, h, t, fm, table, rho_scale, t0, t1, t2, thrust_rtn, floor, eph)
+        return _rk4(y, n, h, t, fm, table, rho_scale, t0, t1, t2, rtn, floor, eph)
+    return _dop853(y, n, h, t, fm, table, rho_scale, t0, t1, t2, rtn, floor, eph)
 
 
 @njit(cache=True, error_model="numpy")

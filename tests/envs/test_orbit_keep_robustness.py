@@ -67,7 +67,7 @@ def test_a_step_that_breaks_down_is_undone_and_terminates() -> None:
     before = sim.copy()
     absurd = np.array([[0.0, 1e300, 1e5]])
     p = u._packed
-    args = (u._cfg, absurd, u._eph, p.w_by_time, p.ao_shape, p.daily, obs, info)
+    args = (u._cfg, absurd, u._eph, p.w_by_time, p.ao_shape, p.daily, obs, info, p.full)
     assert step_one(sim, np.array([0.0, 1.0, 0.0]), *args) == OK
     assert info[I_TERMINATED] == 1.0 and np.all(np.isfinite(obs)) and np.all(np.isfinite(info))
     assert np.array_equal(sim[0:6], before[0:6]) and sim[S_TIME] == 0.0 and sim[S_DV] == 0.0
