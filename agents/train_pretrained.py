@@ -12,7 +12,7 @@ skipped, and so is a pair in runs.NOT_SHIPPED (RecurrentPPO and SAC on the -v1 t
 --entrant both name it. `--jobs` runs that many trainings at once (each uses one core: the default 2 fills
 this machine). Runs already complete in --runs are not
 repeated. agents/benchmark.py then evaluates what is shipped. `--report` prints, from the shipped
-train.log files, the wall time and throughput of every run (a table for the README) and trains nothing.
+train.log files, the wall time and throughput of every run (a table for docs/agents.md) and trains nothing.
 """
 
 from __future__ import annotations

@@ -10,7 +10,7 @@ A trial is `agents/train.py --algo A --hyperparams <the entrant's entry with the
 `--episodes` tuning episodes of seeds 100.. (disjoint from the training seeds, from the classical laws'
 tuning seeds 0-19 and from the benchmark's held-out 1000 on). Writes OUT/<env id>/<entrant>/study.json
 (every trial: values, mean return, wall time) and prints the best entry, ready for the entrant's file in
-agents/hyperparams/. The budget (trials x steps, wall time) goes into the README's tuning table.
+agents/hyperparams/. The budget (trials x steps, wall time) goes into the tuning table of docs/agents.md.
 """
 
 from __future__ import annotations

@@ -120,9 +120,9 @@ def announce_compile(kernel: str, full: bool | None = True) -> None:
         return
     _ANNOUNCED = True
     where = f"cached in {folder}" if folder is not None else "not cached: no writable cache folder"
-    what = "the ideal task's kernels" if full is None else "the simulation kernels"
+    what, seconds = ("the ideal task's kernels", 10) if full is None else ("the simulation kernels", 25)
     print(
-        f"orbit_gym: compiling {what} (numba), about half a minute on two cores; "
+        f"orbit_gym: compiling {what} (numba), about {seconds} s on two cores; "
         f"once: they are {where} for the next runs",
         file=sys.stderr,
         flush=True,

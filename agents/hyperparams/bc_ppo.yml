@@ -1,7 +1,7 @@
 # PPO started from demonstrations (agents/demonstrations.py): behaviour cloning of the task's planner
 # (`mpc` / `slot_mpc`) on the filter's estimate and the last 3 observations (the planner's pulses depend on
 # what it fired before), then PPO fine-tuning with a small step size and little exploration noise, so the
-# first updates refine the clone instead of undoing it. Values: chosen, not searched (README "Tuning budgets").
+# first updates refine the clone instead of undoing it. Values: chosen, not searched (docs/agents.md, "Tuning budgets").
 # Used by agents/train.py --algo ppo --hyperparams agents/hyperparams/bc_ppo.yml (this file's `wrappers` and
 # `demonstrations` keys are orbit_gym's, not rl-baselines3-zoo's).
 OrbitKeepRealistic-v1: &realistic_v1

@@ -1,6 +1,6 @@
 # PPO on the last k observations (orbit_gym.wrappers.History): end-to-end with memory, no filter, planner or
 # demonstrations inside. Values (k among them): Optuna TPE, 8 trials x 1M steps on training seeds per task,
-# ranked on 20 tuning episodes (seeds 100-119): benchmarks/tune_entrants.py (README "Tuning budgets").
+# ranked on 20 tuning episodes (seeds 100-119): benchmarks/tune_entrants.py (docs/agents.md, "Tuning budgets").
 # Used by agents/train.py --algo ppo --hyperparams agents/hyperparams/history_ppo.yml (this file's
 # `wrappers` key is orbit_gym's, not rl-baselines3-zoo's).
 OrbitKeepRealistic-v0: &realistic_v0

@@ -1,7 +1,7 @@
 # PPO on the observation plus the onboard Kalman filter's estimate and its sigmas
 # (orbit_gym.wrappers.KalmanEstimate: the filter of orbit_gym.controllers.estimation, fed from the observation).
 # Values: Optuna TPE, 8 trials x 1M steps on training seeds per task, ranked on 20 tuning episodes (seeds
-# 100-119): benchmarks/tune_entrants.py (README "Tuning budgets").
+# 100-119): benchmarks/tune_entrants.py (docs/agents.md, "Tuning budgets").
 # Used by agents/train.py --algo ppo --hyperparams agents/hyperparams/kalman_ppo.yml (this file's
 # `wrappers` key is orbit_gym's, not rl-baselines3-zoo's).
 OrbitKeepRealistic-v0: &realistic_v0

@@ -28,7 +28,7 @@ _base: &orbit_keep
 # commands its mean never zeroed. The realistic -v0 entries keep the three entries their shipped runs were
 # trained with; the -v1 ones take AlongTrack too.
 # Values: Optuna TPE, 8 trials x 1.2M steps on training seeds, ranked on 20 tuning episodes (seeds 100-119):
-# benchmarks/tune_entrants.py (README "Tuning budgets").
+# benchmarks/tune_entrants.py (docs/agents.md, "Tuning budgets").
 OrbitKeep-v0:
   <<: *orbit_keep
   env_wrapper: orbit_gym.wrappers.AlongTrack

@@ -2,7 +2,7 @@
 # and the policy adds a bounded along-track correction (scale x action, action in [-1, 1]); it sees the
 # observation, the law's command and the planner's state. With a zero correction it is the law, so it starts
 # from the classical floor. Values: Optuna TPE, 8 trials x 300k steps on training seeds per task, ranked on
-# 20 tuning episodes (seeds 100-119): benchmarks/tune_entrants.py (README "Tuning budgets").
+# 20 tuning episodes (seeds 100-119): benchmarks/tune_entrants.py (docs/agents.md, "Tuning budgets").
 # Used by agents/train.py --algo ppo --hyperparams agents/hyperparams/residual_ppo.yml (this file's
 # `wrappers` key is orbit_gym's, not rl-baselines3-zoo's).
 OrbitKeepRealistic-v0: &realistic_v0
@@ -51,7 +51,29 @@ SlotKeep-v0: &slot_v0
       pi: [64, 64]
       vf: [64, 64]
 
-# The -v1 tasks (storms as they happen): -v0's values until a search on -v1; not trained or shipped yet
-# (runs.TO_TRAIN), `agents/train.py --env OrbitKeepRealistic-v1` trains one.
-OrbitKeepRealistic-v1: *realistic_v0
-SlotKeep-v1: *slot_v0
+# The -v1 tasks (storms as they happen): their own searches, 12 trials x 300k steps each on training seeds,
+# ranked on 20 tuning episodes (seeds 100-119), studies in agents/pretrained/tuning/<env id>/residual_ppo/
+# (there `mpc` scores 900.2 and `slot_mpc` 821.1; the best trials 901.2 and 837.8).
+OrbitKeepRealistic-v1:
+  <<: *realistic_v0
+  learning_rate: 0.000354
+  gamma: 0.98
+  n_epochs: 10
+  policy_kwargs:
+    log_std_init: -1.62
+    net_arch:
+      pi: [128, 128]
+      vf: [128, 128]
+
+SlotKeep-v1:
+  <<: *slot_v0
+  wrappers:
+    - {name: residual, law: slot_mpc, scale: 0.1}
+  learning_rate: 0.000573
+  gamma: 0.98
+  n_epochs: 10
+  policy_kwargs:
+    log_std_init: -1.02
+    net_arch:
+      pi: [128, 128]
+      vf: [128, 128]

@@ -310,7 +310,7 @@ def evaluations_per_step(cfg: NDArray[np.float64]) -> float:
     The substeps' integration, plus the rest of the step (drag delta-v,
     elements, observation) at about ten evaluations' cost, in evaluations of
     the J2 + table model: the full model with NRLMSIS costs ~7 of them
-    (README, "The space environment"), its hourly rows ~1 more a substep.
+    (docs/physics.md, "The space environment"), its hourly rows ~1 more a substep.
     """
     per_substep = EVALUATIONS_PER_STEP["rk4" if int(cfg[C_METHOD]) == METHODS["rk4"] else "dop853"] + 1
     weight = 7.0 if cfg[C_EPHEMERIS] != 0.0 else 1.0

@@ -30,7 +30,7 @@ fixed), folding the Sun's local-time rotation in, and the kernel
 (`msis_density`) evaluates one point with 704 multiply-adds, interpolating
 linearly between rows an hour apart. Accuracy against pymsis (NRLMSIS 2.1,
 random points 200-700 km, all latitudes and local times, F10.7 65-300, Ap
-0-400): see `tests/physics/test_nrlmsis.py` and the README.
+0-400): see `tests/physics/test_nrlmsis.py` and docs/physics.md.
 
 Inputs outside the fitted domain are clamped: F10.7 and its mean to
 [F107_MIN, F107_MAX], Ap to [0, AP_MAX], F10.7 - F10.7a to +-DF_MAX. Heights

@@ -16,15 +16,15 @@ hyperparams:
   n_steps: 256
   batch_size: 512
   n_epochs: 10
-  gamma: 0.99
+  gamma: 0.98
   gae_lambda: 0.95
-  learning_rate: 0.000142
+  learning_rate: 0.000354
   clip_range: 0.2
   ent_coef: 0.0
   vf_coef: 0.5
   max_grad_norm: 0.5
   policy_kwargs:
-    log_std_init: -2.29
+    log_std_init: -1.62
     net_arch:
       pi:
       - 128

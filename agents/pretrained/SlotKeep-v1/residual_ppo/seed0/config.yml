@@ -5,7 +5,7 @@ env_kwargs: {}
 wrappers:
 - name: residual
   law: slot_mpc
-  scale: 0.5
+  scale: 0.1
 uses:
 - planner
 hyperparams:
@@ -16,22 +16,22 @@ hyperparams:
   n_steps: 256
   batch_size: 512
   n_epochs: 10
-  gamma: 0.99
+  gamma: 0.98
   gae_lambda: 0.95
-  learning_rate: 0.000331
+  learning_rate: 0.000573
   clip_range: 0.2
   ent_coef: 0.0
   vf_coef: 0.5
   max_grad_norm: 0.5
   policy_kwargs:
-    log_std_init: -2.38
+    log_std_init: -1.02
     net_arch:
       pi:
-      - 64
-      - 64
+      - 128
+      - 128
       vf:
-      - 64
-      - 64
+      - 128
+      - 128
 run:
   eval_freq: 100000
   checkpoint_freq: 200000
