@@ -42,6 +42,7 @@ from numpy.typing import NDArray
 
 from orbit_gym.controllers.estimation import FILTER_COLUMNS, filter_start, filter_update, pulses
 from orbit_gym.controllers.laws import Controller, resume_state
+from orbit_gym.envs.layout import N_FORECAST_OBS, N_SPACECRAFT_OBS
 from orbit_gym.envs.tasks import band, slot
 
 _SAMPLES = 8
@@ -96,8 +97,8 @@ class MPC(Controller):
     def drag_profile(self, obs: NDArray[np.float32], s: NDArray[np.float64]) -> NDArray[np.float64] | None:
         """m (n, H): drag's predicted rate of each planned step over the current one, from the forecast entries
         (None without them, or with a zero gain)."""
-        o = self.obs_size + 8
-        if obs.shape[1] < o + 4 or self.forecast_gain == 0.0:
+        o = self.obs_size + N_SPACECRAFT_OBS  # the forecast follows the spacecraft's entries
+        if obs.shape[1] < o + N_FORECAST_OBS or self.forecast_gain == 0.0:
             return None
         forecast = obs[:, o : o + 3].astype(np.float64) * 100.0  # Ap of today, tomorrow, the day after
         day = np.floor((s[:, -1:] + np.arange(self.horizon)) * self.decision_interval_s / _DAY_S)
