@@ -305,7 +305,7 @@ def advance(
     rho = sim[S_RHO]
     floor = cfg[C_R_FLOOR] - cfg[C_RE]
     no_floor = -cfg[C_RE]  # integrate checks only for NaN: the floor is checked here, step by step
-    power = full is not None and cfg[C_SOLAR_W] > 0.0
+    power = cfg[C_SOLAR_W] > 0.0
     simple = cfg[C_EPHEMERIS] == 0.0 and params(cfg)[P_ZONAL] == 2.0
     y = sim[0:6]
     m = sim[S_MASS]

@@ -322,9 +322,8 @@ def third_bodies_and_radiation(
     """(ax, ay, az) [m/s^2] plus the Sun's and the Moon's attraction and radiation pressure at ECI (x, y, z) [m],
     time `t` [s] (`acceleration` documents the models), added in `acceleration`'s order.
 
-    Not inlined, like `_higher_zonals`: the integrators inline `acceleration` at every stage, and these
-    forces, compiled once and called only by a force model that has them, would otherwise multiply numba's
-    compile time for every task, the ideal one included.
+    A function of its own, like `_higher_zonals`: compiled once and called only by a force model that has
+    these forces, so the two-body + J2 + drag path of `acceleration` that every task takes stays small.
     """
     sx, sy, sz, mx, my, mz = body_positions(t, fm, eph)
     if fm[F_MU_SUN] != 0.0:
