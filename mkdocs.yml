@@ -49,6 +49,7 @@ nav:
       - OrbitKeepRealistic-v1: tasks/OrbitKeepRealistic-v1.md
       - SlotKeep-v1: tasks/SlotKeep-v1.md
       - Storms as they happen: tasks/storms.md
+      - 'A flock: PhaseDrag-v0': tasks/phase_drag.md
   - Physics: physics.md
   - Agents and the benchmark: agents.md
   - Ray RLlib: rllib.md

@@ -13,7 +13,7 @@ see a change in another module).
 from __future__ import annotations
 
 from ._cache import refresh_numba_cache
-from ._registration import ENV_ID, ENV_IDS, register_when_gymnasium_loads
+from ._registration import ENV_ID, ENV_IDS, FLOCK_IDS, register_when_gymnasium_loads
 from ._threading import configure_numba_threading
 
 __version__ = "0.1.0"
@@ -22,4 +22,4 @@ configure_numba_threading()
 refresh_numba_cache()
 register_when_gymnasium_loads()
 
-__all__ = ["ENV_ID", "ENV_IDS", "__version__"]
+__all__ = ["ENV_ID", "ENV_IDS", "FLOCK_IDS", "__version__"]

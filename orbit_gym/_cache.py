@@ -27,7 +27,16 @@ STAMP = "orbit_gym-sources.sha256"
 """the digest's file, in the cache folder of the package's __init__.py"""
 
 
-NO_KERNELS = ("wrappers.py", "render.py", "sb3.py", "rllib.py", "_registration.py")
+NO_KERNELS = (
+    "wrappers.py",
+    "render.py",
+    "sb3.py",
+    "rllib.py",
+    "_registration.py",
+    "envs/phase_drag.py",
+    "multiagent/__init__.py",
+    "multiagent/phase_drag_v0.py",
+)
 """the package's modules that hold no numba kernel and that no kernel reads (`tests/test_cache.py` checks
 both): editing them keeps the cache"""
 
@@ -112,15 +121,28 @@ def announce_compile(kernel: str, full: bool | None = True) -> None:
     """Say once per process, on stderr, that the step kernels are about to compile, when numba has no cache of
     `kernel` (a function of `orbit_gym/envs/kernel.py`, e.g. "step_one") for the machinery `full`
     (`kernel.machinery`): a first run otherwise sits silent for half a minute."""
-    global _ANNOUNCED
-    if _ANNOUNCED or os.environ.get("NUMBA_DISABLE_JIT") == "1":
-        return
     folder = _cache_folder(PACKAGE / "envs" / "kernel.py")
     if folder is not None and any(folder.glob(f"kernel.{kernel}-*.nbi")) and _has_variant(kernel, full) is not False:
         return
+    what, seconds = ("the ideal task's kernels", 10) if full is None else ("the simulation kernels", 25)
+    _announce(what, seconds, folder)
+
+
+def announce_module_compile(source: str, kernel: str, what: str, seconds: int) -> None:
+    """`announce_compile` for the kernel `kernel` of the package module `source` (e.g. "physics/phasing.py"),
+    which has one compiled variant."""
+    folder = _cache_folder(PACKAGE / source)
+    if folder is not None and any(folder.glob(f"{Path(source).stem}.{kernel}-*.nbi")):
+        return
+    _announce(what, seconds, folder)
+
+
+def _announce(what: str, seconds: int, folder: Path | None) -> None:
+    global _ANNOUNCED
+    if _ANNOUNCED or os.environ.get("NUMBA_DISABLE_JIT") == "1":
+        return
     _ANNOUNCED = True
     where = f"cached in {folder}" if folder is not None else "not cached: no writable cache folder"
-    what, seconds = ("the ideal task's kernels", 10) if full is None else ("the simulation kernels", 25)
     print(
         f"orbit_gym: compiling {what} (numba), about {seconds} s on two cores; "
         f"once: they are {where} for the next runs",
@@ -129,4 +151,11 @@ def announce_compile(kernel: str, full: bool | None = True) -> None:
     )
 
 
-__all__ = ["NO_KERNELS", "announce_compile", "kernel_sources", "refresh_numba_cache", "sources_digest"]
+__all__ = [
+    "NO_KERNELS",
+    "announce_compile",
+    "announce_module_compile",
+    "kernel_sources",
+    "refresh_numba_cache",
+    "sources_digest",
+]

@@ -21,7 +21,7 @@ ENV_ID = "OrbitKeep-v0"
 
 # Each env truncates itself at its episode_days, so the registry holds no TimeLimit (one source of the
 # horizon, however the env is built).
-_ENTRY_POINTS = {
+_ENTRY_POINTS: dict[str, tuple[str, str | None]] = {
     "OrbitKeep-v0": ("orbit_keep:OrbitKeepEnv", "orbit_keep_vector:OrbitKeepVectorEnv"),
     "OrbitKeepRealistic-v0": ("realistic:OrbitKeepRealisticEnv", "realistic:OrbitKeepRealisticVectorEnv"),
     "SlotKeep-v0": ("slot_keep:SlotKeepEnv", "slot_keep:SlotKeepVectorEnv"),
@@ -29,16 +29,25 @@ _ENTRY_POINTS = {
     "SlotKeep-v1": ("slot_keep:SlotKeepV1Env", "slot_keep:SlotKeepV1VectorEnv"),
 }
 ENV_IDS = tuple(_ENTRY_POINTS)
-"""every registered task id"""
+"""the station-keeping tasks (one satellite each), which the agents' scripts train and benchmark"""
+_FLOCK_ENTRY_POINTS: dict[str, tuple[str, str | None]] = {
+    "PhaseDrag-v0": ("phase_drag:PhaseDragEnv", None),  # a flock is already a batch: gym.make_vec syncs copies
+}
+FLOCK_IDS = tuple(_FLOCK_ENTRY_POINTS)
+"""the flock tasks (many satellites in one env)"""
 
 
 def register_envs() -> None:
     """Register every task (idempotent): one line each."""
     from gymnasium.envs.registration import register, registry
 
-    for env_id, (single, vector) in _ENTRY_POINTS.items():
+    for env_id, (single, vector) in (_ENTRY_POINTS | _FLOCK_ENTRY_POINTS).items():
         if env_id not in registry:
-            register(id=env_id, entry_point=f"orbit_gym.envs.{single}", vector_entry_point=f"orbit_gym.envs.{vector}")
+            register(
+                id=env_id,
+                entry_point=f"orbit_gym.envs.{single}",
+                vector_entry_point=None if vector is None else f"orbit_gym.envs.{vector}",
+            )
 
 
 class _Loader(importlib.abc.Loader):

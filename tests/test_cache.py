@@ -51,7 +51,7 @@ def test_the_modules_outside_the_digest_hold_no_kernel_and_no_kernel_module_impo
     no module with a kernel imports them."""
     from orbit_gym._cache import NO_KERNELS, kernel_sources
 
-    outside = {name[:-3] for name in NO_KERNELS}
+    outside = {Path(name).stem for name in NO_KERNELS} - {"__init__"} | {"multiagent"}
     for name in NO_KERNELS:
         assert "njit" not in (PACKAGE / name).read_text(), name
     kernel_modules = [p for p in kernel_sources() if "@njit" in p.read_text()]

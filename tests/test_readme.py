@@ -102,6 +102,7 @@ def test_atmosphere_block_runs() -> None:
     [
         ("docs/tasks/realistic.md", "The realistic tasks: OrbitKeepRealistic and SlotKeep"),
         ("docs/tasks/storms.md", "Storms as they happen: the -v1 tasks"),
+        ("docs/tasks/phase_drag.md", "A flock phased by differential drag: PhaseDrag-v0"),
     ],
 )
 def test_realistic_tasks_blocks_run_and_print_what_they_say(page: str, heading: str) -> None:

@@ -10,13 +10,15 @@ filter, a plan) carry it in SB3's `state`.
 
 - `laws`: `NoOp`, `Deadband`, `Feedback`, `KalmanFeedback`, `SlotDeadband`;
 - `mpc`: `MPC` (band tasks) and `SlotMPC` (SlotKeep-v0), model-predictive control;
-- `estimation`: the Kalman filter and the pulse modulator they share.
+- `estimation`: the Kalman filter and the pulse modulator they share;
+- `phasing`: `PhasePD`, the flock's differential-drag phasing law (PhaseDrag-v0).
 """
 
 from __future__ import annotations
 
 from orbit_gym.controllers.laws import Controller, Deadband, Feedback, KalmanFeedback, NoOp, SlotDeadband
 from orbit_gym.controllers.mpc import MPC, SlotMPC
+from orbit_gym.controllers.phasing import PhasePD
 
 CONTROLLERS: dict[str, type[Controller]] = {
     "noop": NoOp,
@@ -26,6 +28,7 @@ CONTROLLERS: dict[str, type[Controller]] = {
     "mpc": MPC,
     "slot_deadband": SlotDeadband,
     "slot_mpc": SlotMPC,
+    "phase_pd": PhasePD,
 }
 """Command-line names of the classical controllers."""
 
@@ -37,6 +40,7 @@ __all__ = [
     "Feedback",
     "KalmanFeedback",
     "NoOp",
+    "PhasePD",
     "SlotDeadband",
     "SlotMPC",
 ]

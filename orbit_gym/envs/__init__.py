@@ -1,5 +1,5 @@
-"""Gymnasium environments of orbit_gym (OrbitKeep-v0, OrbitKeepRealistic-v0/-v1, SlotKeep-v0/-v1) and the kernels they
-share."""
+"""Gymnasium environments of orbit_gym (OrbitKeep-v0, OrbitKeepRealistic-v0/-v1, SlotKeep-v0/-v1, PhaseDrag-v0) and
+the kernels they share."""
 
 from __future__ import annotations
 
@@ -14,6 +14,7 @@ from .config import (
 from .env import TaskEnv
 from .orbit_keep import OrbitKeepEnv
 from .orbit_keep_vector import OrbitKeepVectorEnv, TaskVectorEnv
+from .phase_drag import PhaseDragConfig, PhaseDragEnv
 from .realistic import (
     OrbitKeepRealisticEnv,
     OrbitKeepRealisticV1Env,
@@ -65,6 +66,8 @@ __all__ = [
     "OrbitKeepRealisticV1VectorEnv",
     "OrbitKeepRealisticVectorEnv",
     "OrbitKeepVectorEnv",
+    "PhaseDragConfig",
+    "PhaseDragEnv",
     "RealisticConfig",
     "RealisticV1Config",
     "SlotKeepConfig",

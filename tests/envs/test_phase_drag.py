@@ -1,0 +1,196 @@
+"""PhaseDrag-v0: checkers, determinism and pickling, the fleet's time-dependent rows computed once, reward terms,
+bad inputs, the PettingZoo view (API and seed tests, lock-step with the centralised env), the phasing law."""
+
+from __future__ import annotations
+
+import pickle
+import warnings
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+import orbit_gym
+from orbit_gym.controllers import CONTROLLERS
+from orbit_gym.envs import PhaseDragEnv
+from orbit_gym.envs.phase_drag import slot_errors_deg, slot_offsets_deg
+from orbit_gym.physics import NRLMSISTable
+
+SHORT = {"episode_days": 6}
+
+
+def test_registered_and_checkers_pass_without_warnings() -> None:
+    assert "PhaseDrag-v0" in orbit_gym.FLOCK_IDS and "PhaseDrag-v0" not in orbit_gym.ENV_IDS
+    sb3_checker = pytest.importorskip("stable_baselines3.common.env_checker")
+    env = gym.make("PhaseDrag-v0", **SHORT)
+    assert type(env.unwrapped) is PhaseDragEnv
+    assert env.action_space.shape == (12,) and env.observation_space.shape == (49,)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        check_env(gym.make("PhaseDrag-v0", **SHORT).unwrapped)
+        sb3_checker.check_env(gym.make("PhaseDrag-v0", **SHORT).unwrapped, warn=True)
+
+
+def _run(env: gym.Env, actions: np.ndarray) -> list[Any]:
+    out = []
+    for a in actions:
+        obs, r, term, trunc, info = env.step(a)
+        out.append((obs.tobytes(), r, term, trunc, {k: np.asarray(v).tobytes() for k, v in info.items()}))
+        if term or trunc:
+            env.reset()
+    return out
+
+
+def test_same_seed_is_bit_identical_and_pickles_continue() -> None:
+    actions = np.random.default_rng(3).uniform(-1, 1, (10, 4)).astype(np.float32)
+    a, b = gym.make("PhaseDrag-v0", n_satellites=4, **SHORT), gym.make("PhaseDrag-v0", n_satellites=4, **SHORT)
+    oa, _ = a.reset(seed=7)
+    ob, _ = b.reset(seed=7)
+    assert np.array_equal(oa, ob)
+    assert _run(a, actions[:4]) == _run(b, actions[:4])
+    clone = pickle.loads(pickle.dumps(a))
+    assert _run(a, actions[4:]) == _run(clone, actions[4:])
+    o8, _ = b.reset(seed=8)
+    assert not np.array_equal(oa, o8)
+
+
+def test_the_flocks_rows_are_computed_once_per_episode_whatever_its_size(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The NRLMSIS coefficient rows depend only on time: one call at reset covers the whole episode for every
+    satellite, and the steps compute none."""
+    calls: list[int] = []
+    real = NRLMSISTable.coefficient_rows
+
+    def counting(self: NRLMSISTable, t: Any, *args: Any, **kwargs: Any) -> Any:
+        calls.append(np.size(t))
+        return real(self, t, *args, **kwargs)
+
+    monkeypatch.setattr(NRLMSISTable, "coefficient_rows", counting)
+    sizes = []
+    for n in (2, 30):
+        calls.clear()
+        env = gym.make("PhaseDrag-v0", n_satellites=n, **SHORT)
+        env.reset(seed=0)
+        for _ in range(3):
+            env.step(np.zeros(n, np.float32))
+        assert len(calls) == 1
+        sizes.append(calls[0])
+    hours = (SHORT["episode_days"] + 1) * 24
+    assert sizes[0] == sizes[1] and hours <= sizes[0] <= hours + 4
+
+
+def test_info_keys_reward_terms_and_slots() -> None:
+    env = gym.make("PhaseDrag-v0", **SHORT)
+    obs, info = env.reset(seed=1, options={"start_date": "2014-03-01"})
+    assert set(info) >= {"phase_error_deg", "phased", "days_elapsed", "altitude_loss_m"}
+    # released together a day ago: the errors are minus the centred slot offsets (and a day of drift)
+    offsets = slot_offsets_deg(12)
+    np.testing.assert_allclose(np.sort(info["phase_error_deg"]), np.sort(-offsets), atol=5.0)
+    for _ in range(3):
+        obs, r, _, _, info = env.step(env.action_space.sample())
+        assert r == pytest.approx(info["reward_progress"] + info["reward_altitude"] + info["reward_success"])
+        assert info["reward_progress"] == pytest.approx(info["progress_deg"].mean())
+        assert info["reward_altitude"] == pytest.approx(-info["altitude_loss_day_m"].mean() / 1e3)
+        assert np.all(np.isfinite(obs)) and env.observation_space.contains(obs)
+    assert info["days_elapsed"] == 3.0 and info["altitude_loss_m"] > 0.0
+    err = slot_errors_deg(np.radians(offsets + 17.0), offsets)
+    np.testing.assert_allclose(err, 0.0, atol=1e-9)  # a flock on its slots, wherever it is
+
+
+def test_truncates_at_the_horizon() -> None:
+    env = gym.make("PhaseDrag-v0", n_satellites=3, episode_days=2)
+    env.reset(seed=0)
+    assert env.step(np.zeros(3, np.float32))[3] is False
+    assert env.step(np.zeros(3, np.float32))[3] is True
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"n_satellites": 1}, "n_satellites: must be an integer in"),
+        ({"n_satellites": 2.5}, "n_satellites: must be an integer in"),
+        ({"altitude_km": 100.0}, "altitude_km: must be in"),
+        ({"area_high_m2": 0.01}, "area_high_m2: must exceed area_low_m2"),
+        ({"authority_error_range": (0.5, 0.1)}, "authority_error_range: must satisfy low <= high"),
+        ({"episode_days": 2.5}, "episode_days: must be a whole number"),
+        ({"start_f107a_min_sfu": 249.0}, "start_f107a_min_sfu: no day"),
+        ({"start_date_range": ("1900-01-01", "1901-01-01")}, "start_date_range\\[0\\]: 1900-01-01 is outside"),
+        ({"substeps_per_day": 5}, "substeps_per_day: must be an integer in"),
+        ({"wet_mass_kg": 5.0}, "wet_mass_kg: not a parameter of PhaseDrag-v0"),
+    ],
+)
+def test_bad_kwargs_name_the_parameter_and_range(kwargs: dict[str, Any], message: str) -> None:
+    with pytest.raises(ValueError, match=message):
+        gym.make("PhaseDrag-v0", **kwargs)
+
+
+def test_bad_actions_and_options_fail_and_change_nothing() -> None:
+    env = gym.make("PhaseDrag-v0", n_satellites=3, **SHORT)
+    with pytest.raises(gym.error.ResetNeeded):
+        env.step(np.zeros(3, np.float32))
+    with pytest.raises(ValueError, match="options\\['start_date'\\]"):
+        env.reset(options={"start_date": "1900-01-01"})
+    with pytest.raises(ValueError, match="options\\['bogus'\\]"):
+        env.reset(options={"bogus": 1})
+    env.reset(seed=0)
+    before = pickle.dumps(env.unwrapped._states)
+    for bad in (np.full(3, np.nan, np.float32), np.zeros(4, np.float32)):
+        with pytest.raises(ValueError, match="action: must be 3 finite numbers"):
+            env.step(bad)
+    assert pickle.dumps(env.unwrapped._states) == before
+
+
+def test_parallel_env_passes_pettingzoo_tests_and_steps_the_centralised_env_bit_for_bit() -> None:
+    pz = pytest.importorskip("pettingzoo.test")
+    from orbit_gym.multiagent import phase_drag_v0
+
+    pz.parallel_api_test(phase_drag_v0.parallel_env(n_satellites=4, **SHORT), num_cycles=8)
+    pz.parallel_seed_test(lambda: phase_drag_v0.parallel_env(n_satellites=4, **SHORT))
+    par = phase_drag_v0.parallel_env(n_satellites=5, reward="individual", **SHORT)
+    central = gym.make("PhaseDrag-v0", n_satellites=5, **SHORT)
+    obs, _ = par.reset(seed=4)
+    cobs, _ = central.reset(seed=4)
+    assert np.array_equal(par.state(), cobs)
+    rng = np.random.default_rng(0)
+    for _ in range(SHORT["episode_days"]):
+        a = rng.uniform(-1, 1, 5).astype(np.float32)
+        obs, rewards, terms, truncs, infos = par.step({f"sat_{k}": a[k : k + 1] for k in range(5)})
+        cobs, r, term, trunc, info = central.step(a)
+        assert np.array_equal(par.state(), cobs)
+        for k in range(5):
+            assert np.array_equal(obs[f"sat_{k}"][:4], cobs[4 * k : 4 * k + 4])
+            assert infos[f"sat_{k}"]["phase_error_deg"] == info["phase_error_deg"][k]
+        assert np.mean(list(rewards.values())) == pytest.approx(r)
+        assert all(v == term for v in terms.values()) and all(v == trunc for v in truncs.values())
+    assert par.agents == []
+    with pytest.raises(ValueError, match="reward: must be one of"):
+        phase_drag_v0.parallel_env(reward="greedy")
+
+
+def test_ring_neighbours_are_the_adjacent_slots() -> None:
+    pytest.importorskip("pettingzoo")
+    from orbit_gym.multiagent import phase_drag_v0
+
+    par = phase_drag_v0.parallel_env(n_satellites=6, **SHORT)
+    obs, _ = par.reset(seed=2)
+    central = par.env
+    slots = central.slots
+    sat_of = np.argsort(slots)
+    f = central.last_observation[:-1].reshape(6, 4)
+    for k in range(6):
+        ahead, behind = sat_of[(slots[k] - 1) % 6], sat_of[(slots[k] + 1) % 6]
+        assert np.array_equal(
+            obs[f"sat_{k}"], np.concatenate([f[k], f[ahead], f[behind], central.last_observation[-1:]])
+        )
+
+
+def test_phase_pd_reads_the_flock_and_commands_shares() -> None:
+    law = CONTROLLERS["phase_pd"]()
+    env = gym.make("PhaseDrag-v0", **SHORT)
+    obs, _ = env.reset(seed=0)
+    action, _ = law.predict(obs)
+    assert action.shape == (12,) and env.action_space.contains(action)
+    assert action.min() == -1.0  # the satellite that needs drag least flies low drag
+    batch, _ = law.predict(np.stack([obs, obs]))
+    assert batch.shape == (2, 12) and np.array_equal(batch[0], action)
