@@ -5,10 +5,10 @@ vector env against a bare kernel integrating the same force model.
 
 1. One env step through `gym.make` (wrappers included) of CartPole-v1, OrbitKeep-v0, OrbitKeepRealistic-v0
    and SlotKeep-v0 at their defaults, median of interleaved rounds (the machine's load hits all alike).
-   Bar: the realistic tasks <= 3x CartPole-v1.
+   Bars: the realistic tasks <= 2x CartPole-v1, OrbitKeep-v0 <= 1.2x.
 2. N = 4096 satellites of OrbitKeepRealistic-v0: env steps against `integrate_batch` over the same
    substeps (DOP853, 2 x 300 s) with the same force model (J2..J6, Sun, Moon, radiation pressure, NRLMSIS
-   rows from the time table). Bar: >= 0.5.
+   rows from the time table). Bar: >= 0.8.
 """
 
 from __future__ import annotations
@@ -114,13 +114,13 @@ def main() -> None:
     print("|---|---|---|")
     for i in ids:
         print(f"| {i} | {t[i] * 1e6:.1f} | {t[i] / t['CartPole-v1']:.2f} |")
-    print("\nbar: the realistic tasks <= 3x CartPole-v1\n")
+    print("\nbar: the realistic tasks <= 2x CartPole-v1, OrbitKeep-v0 <= 1.2x\n")
     env_sps, bare_sps = vector_vs_bare(4096, 2 if args.quick else 5, 3 if args.quick else 5)
     print("| N = 4096, OrbitKeepRealistic-v0 | satellite-steps / s |")
     print("|---|---|")
     print(f"| OrbitKeepRealisticVectorEnv.step | {env_sps:,.0f} |")
     print(f"| bare integrate_batch, same force model and substeps | {bare_sps:,.0f} |")
-    print(f"\nratio {env_sps / bare_sps:.2f} (bar: >= 0.5)")
+    print(f"\nratio {env_sps / bare_sps:.2f} (bar: >= 0.8)")
 
 
 if __name__ == "__main__":
