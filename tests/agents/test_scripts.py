@@ -282,8 +282,8 @@ def test_unknown_policy_name_fails_cleanly(tmp_path: Path) -> None:
     done = _run([*EVALUATE, "--policy", "pid", "--out", str(out)])
     assert (
         done.returncode == 2
-        and "--policy 'pid': not a controller (noop, deadband, feedback, kalman_feedback, mpc, slot_deadband, slot_mpc, "
-        "phase_pd)"
+        and "--policy 'pid': not a controller (noop, deadband, feedback, kalman_feedback, mpc, slot_deadband, "
+        "slot_mpc, phase_pd)"
         in done.stderr
     )
     assert not out.exists()
