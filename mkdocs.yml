@@ -70,4 +70,5 @@ nav:
       - orbit_gym.envs: api/envs.md
       - orbit_gym.controllers: api/controllers.md
       - orbit_gym.wrappers: api/wrappers.md
+      - orbit_gym.multiagent: api/multiagent.md
       - Bridges (SB3, RLlib): api/bridges.md

@@ -145,6 +145,56 @@ def task_page(env_id: str, target: str, controller: str) -> str:
     )
 
 
+def flock_gif(path: Path, days_per_frame: int = 5) -> None:
+    """An animated GIF of PhaseDrag-v0 (12 satellites from 2014-03-01, seed 1000) flown by `phase_lp_mpc`: the
+    flock on its ring in the flock's frame (slots as ticks), and every satellite's slot error over time."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import gymnasium as gym
+    import matplotlib.pyplot as plt
+    import numpy as np
+    from PIL import Image
+
+    from orbit_gym.controllers import CONTROLLERS
+    from orbit_gym.envs.phase_drag import slot_offsets_deg
+
+    env = gym.make("PhaseDrag-v0")
+    law = CONTROLLERS["phase_lp_mpc"]()
+    obs, info = env.reset(seed=1000, options={"start_date": "2014-03-01"})
+    slots = slot_offsets_deg(12)[env.unwrapped.slots]
+    history, state, start = [info["phase_error_deg"]], None, np.ones(1, dtype=bool)
+    while True:
+        action, state = law.predict(obs, state, start)
+        start = np.zeros(1, dtype=bool)
+        obs, _, terminated, truncated, info = env.step(action)
+        history.append(info["phase_error_deg"])
+        if terminated or truncated:
+            break
+    errors = np.array(history)
+    frames = []
+    for day in [*range(0, len(errors), days_per_frame), len(errors) - 1]:
+        fig = plt.figure(figsize=(8.0, 3.6), dpi=80)
+        ring = fig.add_subplot(1, 2, 1, projection="polar")
+        ring.scatter(np.radians(slots), np.ones(12), marker="|", s=200, color="0.6")
+        ring.scatter(np.radians(slots + errors[day]), np.ones(12), s=30, color="tab:blue")
+        ring.set_ylim(0, 1.2)
+        ring.set_yticks([])
+        ring.set_title(f"day {day}: the flock and its slots", fontsize=9)
+        ax = fig.add_subplot(1, 2, 2)
+        ax.plot(np.arange(day + 1), errors[: day + 1], lw=1)
+        ax.set_xlim(0, len(errors))
+        ax.set_ylim(-180, 180)
+        ax.set_xlabel("days")
+        ax.set_ylabel("slot error [deg]")
+        fig.tight_layout()
+        fig.canvas.draw()
+        frames.append(Image.fromarray(np.asarray(fig.canvas.buffer_rgba())[..., :3]))
+        plt.close(fig)
+    palette = [f.convert("P", palette=Image.Palette.ADAPTIVE, colors=64) for f in frames]
+    palette[0].save(path, save_all=True, append_images=palette[1:], duration=150, loop=0, optimize=True)
+
+
 def on_files(files: Files, config: Any) -> Files:
     sys.path[:0] = [str(ROOT), str(EXAMPLES)]  # the examples import their shared _publish.py
     timings = []
@@ -168,6 +218,9 @@ def on_files(files: Files, config: Any) -> Files:
         task_gif(env_id, controller, gif)
         _add(files, config, f"tasks/{env_id}.gif", path=gif)
         _add(files, config, f"tasks/{env_id}.md", content=task_page(env_id, target, controller))
+    flock = _work / "phase_drag.gif"
+    flock_gif(flock)
+    _add(files, config, "tasks/phase_drag.gif", path=flock)
     for image in re.findall(r"!\[[^\]]*\]\(([^)]+\.png)\)", (ROOT / "README.md").read_text()):
         _add(files, config, f"readme/{image}", path=ROOT / image)
     for image in sorted(BENCHMARK.parent.glob("*.png")):

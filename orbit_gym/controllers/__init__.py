@@ -11,14 +11,14 @@ filter, a plan) carry it in SB3's `state`.
 - `laws`: `NoOp`, `Deadband`, `Feedback`, `KalmanFeedback`, `SlotDeadband`;
 - `mpc`: `MPC` (band tasks) and `SlotMPC` (SlotKeep-v0), model-predictive control;
 - `estimation`: the Kalman filter and the pulse modulator they share;
-- `phasing`: `PhasePD`, the flock's differential-drag phasing law (PhaseDrag-v0).
+- `phasing`: `PhasePD` and `PhaseLPMPC`, the flock's differential-drag phasing laws (PhaseDrag-v0).
 """
 
 from __future__ import annotations
 
 from orbit_gym.controllers.laws import Controller, Deadband, Feedback, KalmanFeedback, NoOp, SlotDeadband
 from orbit_gym.controllers.mpc import MPC, SlotMPC
-from orbit_gym.controllers.phasing import PhasePD
+from orbit_gym.controllers.phasing import PhaseLPMPC, PhasePD
 
 CONTROLLERS: dict[str, type[Controller]] = {
     "noop": NoOp,
@@ -29,6 +29,7 @@ CONTROLLERS: dict[str, type[Controller]] = {
     "slot_deadband": SlotDeadband,
     "slot_mpc": SlotMPC,
     "phase_pd": PhasePD,
+    "phase_lp_mpc": PhaseLPMPC,
 }
 """Command-line names of the classical controllers."""
 
@@ -40,6 +41,7 @@ __all__ = [
     "Feedback",
     "KalmanFeedback",
     "NoOp",
+    "PhaseLPMPC",
     "PhasePD",
     "SlotDeadband",
     "SlotMPC",

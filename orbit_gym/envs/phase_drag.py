@@ -67,7 +67,29 @@ PAIR_RANGES: dict[str, Range] = {
     "preempt_fraction_range": Range(0.0, 1.0),
 }
 MAX_SATELLITES = 1000
-SUBSTEPS_RANGE = (24, 2880)
+
+SIN2017: dict[str, Any] = {
+    "altitude_km": 475.0,
+    "inclination_deg": 90.0,
+    "mass_kg": 4.9,
+    "drag_coefficient": 2.2,
+    "area_low_m2": 0.0371,
+    "area_high_m2": 0.225,
+    "ballistic_sigma": 0.0,
+    "authority_error_range": (0.0, 0.0),
+    "preempt_probability": 0.0,
+    "deploy_dv_mps": 0.0,
+    "deploy_jitter_mps": 0.0,
+    "nav_along_track_m": 0.0,
+    "nav_sma_m": 0.0,
+    "start_f107a_min_sfu": 0.0,
+}
+"""The kwargs of Sin, Arcak & Packard's scenario (arXiv 1710.00104, Sec. V): a flock released together (one
+state) at 475 km, inclination 90 deg, 4.9 kg, C_D 2.2, areas 0.0371 / 0.225 m^2, every state known exactly,
+no hidden error or pre-emption (`benchmarks/phase_sin2017.py` adds their 105 satellites)."""
+SUBSTEPS_RANGE = (144, 2880)
+"""Integration steps a day: at most 600 s (0.66 rad of the lowest orbit, where DOP853 still errs by only
+~4 m/day in semi-major axis), at least 30 s."""
 
 
 @dataclass(frozen=True)
@@ -76,7 +98,8 @@ class PhaseDragConfig:
 
     - a flock of 12 3U CubeSats (Flock 2p: Foster et al., J. Spacecraft and Rockets 55(2):473, 2018), 5 kg,
       C_D 2.2, low-drag area 0.034 m^2 and high-drag 0.1 m^2 (the attitude modes of Foster et al.: an
-      effective ratio near 3), circular and sun-synchronous at 500 km (Flock 2p flew at ~505 km);
+      effective ratio near 3), circular at 500 km (Flock 2p flew at ~505 km), sun-synchronous unless
+      `inclination_deg` is given;
     - hidden per-satellite errors: the low-drag C_D A / m off by `ballistic_sigma` (5 %, 1 sigma), the
       control authority (high minus low) off by a uniform draw in `authority_error_range` (-50 %..+10 %: in
       flight the authority was at times ~50 % below prediction, Foster et al.);
@@ -105,6 +128,7 @@ class PhaseDragConfig:
 
     n_satellites: int = 12
     altitude_km: float = 500.0
+    inclination_deg: float | None = None
     mass_kg: float = 5.0
     area_low_m2: float = 0.034
     area_high_m2: float = 0.1
@@ -143,6 +167,10 @@ class PhaseDragConfig:
             object.__setattr__(self, name, bounds.check(name, getattr(self, name)))
         for name, bounds in PAIR_RANGES.items():
             object.__setattr__(self, name, _pair(name, getattr(self, name), bounds))
+        if self.inclination_deg is not None:
+            object.__setattr__(
+                self, "inclination_deg", Range(0.0, 180.0, "deg").check("inclination_deg", self.inclination_deg)
+            )
         if not self.area_high_m2 > self.area_low_m2:
             raise ValueError(
                 f"area_high_m2: must exceed area_low_m2 = {self.area_low_m2:g} m^2 (got {self.area_high_m2!r})"
@@ -281,6 +309,11 @@ class PhaseDragEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         self.max_episode_steps = int(c.episode_days)
         self.offsets_deg = slot_offsets_deg(n)
         self._a0 = R_EARTH + c.altitude_km * 1e3
+        self._inclination = (
+            float(sun_synchronous_inclination(self._a0))
+            if c.inclination_deg is None
+            else math.radians(c.inclination_deg)
+        )
         self._h = DAY_S / c.substeps_per_day
         self._parallel = run_parallel(n, c.substeps_per_day * EVALUATIONS_PER_STEP["dop853"] * 10.0)
         self._floor = c.floor_altitude_km * 1e3
@@ -307,7 +340,7 @@ class PhaseDragEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         lo, hi = c.authority_error_range
         authority = (c.ballistic_high - c.ballistic_low) * (1.0 + rng.uniform(lo, hi, n))
         self._b_low, self._authority = b_low, authority
-        inc = float(sun_synchronous_inclination(self._a0))
+        inc = self._inclination
         r, v = coe_to_rv(self._a0, 0.0, inc, raan, 0.0, u0)
         speed = float(np.linalg.norm(v))
         self._states[:, :3] = r
@@ -330,8 +363,11 @@ class PhaseDragEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
     def step(self, action: Any) -> tuple[NDArray[np.float32], SupportsFloat, bool, bool, dict[str, Any]]:
         if not self._has_reset:
             raise gym.error.ResetNeeded("Call reset() before step().")
-        a = np.asarray(action, dtype=np.float64)
         n, c = self.n_satellites, self.config
+        try:
+            a = np.asarray(action, dtype=np.float64)
+        except (TypeError, ValueError):
+            a = np.full(0, np.nan)
         if a.shape != (n,) or not np.all(np.isfinite(a)):
             raise ValueError(f"action: must be {n} finite numbers in [-1, 1] (got {action!r}); the state is unchanged")
         duty = (np.clip(a, -1.0, 1.0) + 1.0) / 2.0
@@ -404,7 +440,7 @@ class PhaseDragEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
     def _observe(self) -> NDArray[np.float32]:
         """The day's orbit determination: truth plus along-track and semi-major-axis errors."""
         c, rng, n = self.config, self.np_random, self.n_satellites
-        a = self._out[:, F_SMA]
+        a = np.maximum(self._out[:, F_SMA], R_EARTH)  # a satellite that fell through the floor stays bound
         nav_sma = a + c.nav_sma_m * rng.standard_normal(n)
         nav_u = self._out[:, F_PHASE] + c.nav_along_track_m / a * rng.standard_normal(n)
         mean_motion = np.sqrt(MU_EARTH / a**3)
@@ -455,4 +491,4 @@ class PhaseDragEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         return seconds_since_j2000(day.isoformat())
 
 
-__all__ = ["PhaseDragConfig", "PhaseDragEnv", "slot_errors_deg", "slot_offsets_deg"]
+__all__ = ["SIN2017", "PhaseDragConfig", "PhaseDragEnv", "slot_errors_deg", "slot_offsets_deg"]

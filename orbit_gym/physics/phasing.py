@@ -124,15 +124,37 @@ def sun_synchronous_inclination(a: Any, *, mu: float = MU_EARTH, j2: float = J2_
 
 
 # --- the fleet kernel ---------------------------------------------------------------------------------------
-@njit(cache=True, error_model="numpy", inline="always")
-def _fit_end(s: NDArray[np.float64], m: NDArray[np.float64]) -> tuple[float, float]:
-    """(c0, c1) of the least-squares quadratic c0 + c1 tau + c2 tau^2 from the moment sums s[k] = sum tau^k
-    (k = 0..4) and m[k] = sum u tau^k (k = 0..2): the value and the slope at tau = 0 (Cramer's rule)."""
-    a00, a01, a02, a11, a12, a22 = s[0], s[1], s[2], s[2], s[3], s[4]
-    det = a00 * (a11 * a22 - a12 * a12) - a01 * (a01 * a22 - a12 * a02) + a02 * (a01 * a12 - a11 * a02)
-    c0 = (m[0] * (a11 * a22 - a12 * a12) - a01 * (m[1] * a22 - a12 * m[2]) + a02 * (m[1] * a12 - a11 * m[2])) / det
-    c1 = (a00 * (m[1] * a22 - a12 * m[2]) - m[0] * (a01 * a22 - a12 * a02) + a02 * (a01 * m[2] - m[1] * a02)) / det
-    return c0, c1
+N_FIT = 7
+"""Regressors of the mean-phase fit: 1, tau, tau^2 (the mean phase), cos u, sin u, cos 2u, sin 2u (the
+short-period terms once and twice an orbit)."""
+
+
+@njit(cache=True, error_model="numpy")
+def _solve(g: NDArray[np.float64], b: NDArray[np.float64]) -> bool:
+    """Solve g x = b in place (b becomes x) by Gaussian elimination with partial pivoting; False if singular."""
+    n = b.size
+    for col in range(n):
+        piv = col
+        for r in range(col + 1, n):
+            if abs(g[r, col]) > abs(g[piv, col]):
+                piv = r
+        if not abs(g[piv, col]) > 1e-300:
+            return False
+        if piv != col:
+            for c in range(n):
+                g[col, c], g[piv, c] = g[piv, c], g[col, c]
+            b[col], b[piv] = b[piv], b[col]
+        for r in range(col + 1, n):
+            f = g[r, col] / g[col, col]
+            for c in range(col, n):
+                g[r, c] -= f * g[col, c]
+            b[r] -= f * b[col]
+    for r in range(n - 1, -1, -1):
+        acc = b[r]
+        for c in range(r + 1, n):
+            acc -= g[r, c] * b[c]
+        b[r] = acc / g[r, r]
+    return True
 
 
 @njit(cache=True, error_model="numpy")
@@ -151,15 +173,23 @@ def _advance_one(
 ) -> None:
     """One satellite of `advance_fleet`: the interval in `n_steps` DOP853 steps, u sampled at each step end."""
     span = n_steps * h
-    s = np.zeros(5)
-    m = np.zeros(3)
+    g = np.zeros((N_FIT, N_FIT))
+    b = np.zeros(N_FIT)
+    x = np.empty(N_FIT)
     u_prev = latitude_argument(y[0], y[1], y[2], y[3], y[4], y[5])
     u0 = u_prev
     acc = 0.0  # u unwrapped, from u0
     taken = 0
+    last = np.empty(6)
     for k in range(n_steps + 1):
         if k > 0:
+            for j in range(6):
+                last[j] = y[j]
             if integrate(y, 1, h, DOP853, fm, table, rho_scale, 0.0, 0.0, 0.0, False, floor, t + (k - 1) * h, eph) < 1:
+                a_end = zonal_energy_sma(y, params)
+                if not (np.all(np.isfinite(y)) and math.isfinite(a_end) and a_end > 0.0):
+                    for j in range(6):  # a step that blew up (absurd drag) keeps the state it started from
+                        y[j] = last[j]
                 break
             taken = k
             u = latitude_argument(y[0], y[1], y[2], y[3], y[4], y[5])
@@ -171,17 +201,17 @@ def _advance_one(
             acc += d
             u_prev = u
         tau = (k * h - span) / span
-        p = 1.0
-        for j in range(5):
-            if j < 3:
-                m[j] += acc * p
-            s[j] += p
-            p *= tau
-    if taken == n_steps:
-        c0, c1 = _fit_end(s, m)
-        out[F_PHASE] = (u0 + c0) % (2.0 * math.pi)
-        out[F_RATE] = c1 / span
-    else:  # below the floor: no fit, the last sample
+        cu, su = math.cos(u_prev), math.sin(u_prev)
+        x[0], x[1], x[2] = 1.0, tau, tau * tau
+        x[3], x[4], x[5], x[6] = cu, su, cu * cu - su * su, 2.0 * su * cu
+        for p in range(N_FIT):
+            b[p] += acc * x[p]
+            for q in range(N_FIT):
+                g[p, q] += x[p] * x[q]
+    if taken == n_steps and _solve(g, b):
+        out[F_PHASE] = (u0 + b[0]) % (2.0 * math.pi)
+        out[F_RATE] = b[1] / span
+    else:  # below the floor (or too few samples): no fit, the last sample
         out[F_PHASE] = u_prev % (2.0 * math.pi)
         out[F_RATE] = 0.0
     out[F_SMA] = zonal_energy_sma(y, params)
@@ -209,11 +239,14 @@ def advance_fleet(
     model `params` (`forces.P_*`), and write `out` (N, N_FLEET_OUT).
 
     The Sun, Moon and NRLMSIS rows of `eph` (`ForceModel.ephemeris`) depend only on time: the fleet shares
-    them. The mean argument of latitude and its rate are the end value and slope of a least-squares quadratic
-    through u at the interval's n_steps + 1 step ends (unwrapped): over many orbits it averages J2's
-    short-period terms out (twice an orbit), as a day's orbit determination does. A satellite that ends a step
-    below the altitude `floor` [m] stops there (F_STEPS < n_steps). Rows are independent: results depend
-    neither on N nor on `parallel` (callers decide with `orbit_gym._threading.run_parallel` and hold its lock).
+    them. The mean argument of latitude and its rate are the end value and slope of the quadratic part of a
+    least-squares fit through u at the interval's n_steps + 1 step ends (unwrapped) that also fits the
+    short-period terms once and twice an orbit (in cos u, sin u, cos 2u, sin 2u: J2's, and those of a small
+    eccentricity), as a day's orbit determination separates mean from osculating elements. On one orbit
+    time-shifted, the fitted phases agree to 1e-4 deg and the rates to 1e-3 deg/day (a quadratic alone:
+    6e-3 deg and 0.06 deg/day). A satellite that ends a step below the altitude `floor` [m] stops there
+    (F_STEPS < n_steps; a step that ends non-finite or unbound is undone). Rows are independent: results depend neither
+    on N nor on `parallel` (callers decide with `orbit_gym._threading.run_parallel` and hold its lock).
     """
     fm = unpack(params, eph_t0, eph_dt)
     n = states.shape[0]

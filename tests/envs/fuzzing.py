@@ -213,3 +213,83 @@ def fuzz(
     env.close()
     counts["steps"] += taken
     return taken
+
+
+# --- the flock (PhaseDrag-v0) -------------------------------------------------------------------------------
+@st.composite
+def flock_kwargs(draw: st.DrawFn) -> dict[str, Any]:
+    """PhaseDrag-v0 kwargs: each parameter at its default or drawn over its documented range; small flocks
+    and few substeps (the contract, not the cost, is under test); now and then one invalid value."""
+    from orbit_gym.envs.phase_drag import PAIR_RANGES
+    from orbit_gym.envs.phase_drag import RANGES as FLOCK_RANGES
+
+    kwargs: dict[str, Any] = {}
+    for name, bounds in FLOCK_RANGES.items():
+        if name != "episode_days" and draw(st.booleans()):
+            kwargs[name] = draw(st.floats(bounds.low, bounds.high, exclude_min=bounds.low_open))
+    for name, bounds in PAIR_RANGES.items():
+        if draw(st.booleans()):
+            lo = draw(st.floats(bounds.low, bounds.high))
+            kwargs[name] = (lo, draw(st.floats(lo, bounds.high)))
+    if "start_f107a_min_sfu" in kwargs:
+        kwargs["start_f107a_min_sfu"] = min(kwargs["start_f107a_min_sfu"], 200.0)
+    kwargs["n_satellites"] = draw(st.integers(2, 5))
+    kwargs["substeps_per_day"] = draw(st.integers(144, 200))
+    kwargs["episode_days"] = float(draw(st.integers(1, 12)))
+    if draw(st.booleans()):
+        kwargs["inclination_deg"] = draw(st.floats(0.0, 180.0))
+    if draw(st.integers(0, 9)) == 9:
+        name = draw(st.sampled_from([*FLOCK_RANGES, *PAIR_RANGES, "n_satellites", "inclination_deg", "no_such"]))
+        kwargs[name] = draw(st.sampled_from(INVALID))
+    return kwargs
+
+
+FLOCK_NAMES = ("n_satellites", "substeps_per_day", "inclination_deg", "start_date_range", "options", "action")
+
+
+def fuzz_flock(
+    kwargs: dict[str, Any], start: str | None, seed: int, steps: int, counts: Counter[str] | None = None
+) -> int:
+    """One PhaseDrag-v0 case through gym.make: finite observations, rewards and infos inside the space, or a
+    ValueError naming its input. Returns the steps taken; tallies into `counts`."""
+    import gymnasium as gym
+
+    from orbit_gym.envs.phase_drag import PAIR_RANGES
+    from orbit_gym.envs.phase_drag import RANGES as FLOCK_RANGES
+
+    names = (*FLOCK_NAMES, *FLOCK_RANGES, *PAIR_RANGES, "no_such")
+    counts = Counter() if counts is None else counts
+    try:
+        env = gym.make("PhaseDrag-v0", disable_env_checker=True, **kwargs)
+    except ValueError as exc:
+        assert str(exc).startswith(names), exc
+        counts["flock configurations refused"] += 1
+        return 0
+    counts["flock configurations run"] += 1
+    space, n = env.observation_space, env.unwrapped.n_satellites
+    rng = np.random.default_rng(seed)
+    try:
+        obs, info = env.reset(seed=seed, options=None if start is None else {"start_date": start})
+    except ValueError as exc:
+        assert str(exc).startswith(names), exc
+        counts["flock resets refused"] += 1
+        obs, info = env.reset(seed=seed)
+    check(space, obs, 0.0, info)
+    taken = 0
+    for k in range(steps):
+        action = _actions(rng, (n,), k, True)
+        try:
+            obs, reward, terminated, truncated, info = env.step(action)
+        except ValueError as exc:
+            assert str(exc).startswith(names), exc
+            counts["flock actions refused"] += 1
+            continue
+        taken += 1
+        check(space, obs, reward, info)
+        counts["flock satellite-days"] += n
+        if terminated or truncated:
+            counts["flock terminations"] += int(terminated)
+            obs, info = env.reset()
+            check(space, obs, 0.0, info)
+    counts["flock steps"] += taken
+    return taken

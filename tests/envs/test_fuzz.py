@@ -17,7 +17,7 @@ from hypothesis import strategies as st
 from orbit_gym.envs import parameter_names
 from orbit_gym.envs.config import FLAGS, PAIRS, RANGES
 
-from .fuzzing import env_kwargs, fuzz, reset_options
+from .fuzzing import env_kwargs, flock_kwargs, fuzz, fuzz_flock, reset_options
 
 TALLY: Counter[str] = Counter()
 
@@ -60,6 +60,21 @@ def test_the_fuzzers_ran_valid_configurations_of_both_kinds() -> None:
     # (derandomised, yet with tests/envs/test_orbit_keep_render.py first the draws favour 64-satellite vector
     # envs: 7,323 env steps, 79,150 satellite-steps; alone 46,947 and 51,374).
     assert TALLY["configurations refused"] >= 10 and TALLY["satellite-steps"] >= 10_000, TALLY
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(
+    kwargs=flock_kwargs(),
+    start=st.one_of(st.none(), st.dates().map(lambda d: d.isoformat())),
+    seed=st.integers(0, 2**31 - 1),
+)
+def test_flock_fuzz(kwargs: dict[str, Any], start: str | None, seed: int) -> None:
+    fuzz_flock(kwargs, start, seed, 15, TALLY)
+
+
+def test_the_flock_fuzzer_ran_valid_configurations() -> None:
+    assert TALLY["flock configurations run"] >= 10 and TALLY["flock configurations refused"] >= 2, TALLY
+    assert TALLY["flock steps"] >= 100, TALLY
 
 
 def test_the_fuzz_space_is_the_documented_one() -> None:

@@ -3,6 +3,7 @@ bad inputs, the PettingZoo view (API and seed tests, lock-step with the centrali
 
 from __future__ import annotations
 
+import itertools
 import pickle
 import warnings
 from typing import Any
@@ -15,7 +16,7 @@ from gymnasium.utils.env_checker import check_env
 import orbit_gym
 from orbit_gym.controllers import CONTROLLERS
 from orbit_gym.envs import PhaseDragEnv
-from orbit_gym.envs.phase_drag import slot_errors_deg, slot_offsets_deg
+from orbit_gym.envs.phase_drag import SIN2017, slot_errors_deg, slot_offsets_deg
 from orbit_gym.physics import NRLMSISTable
 
 SHORT = {"episode_days": 6}
@@ -135,7 +136,7 @@ def test_bad_actions_and_options_fail_and_change_nothing() -> None:
         env.reset(options={"bogus": 1})
     env.reset(seed=0)
     before = pickle.dumps(env.unwrapped._states)
-    for bad in (np.full(3, np.nan, np.float32), np.zeros(4, np.float32)):
+    for bad in (np.full(3, np.nan, np.float32), np.zeros(4, np.float32), {"thrust": 1}, "abc"):
         with pytest.raises(ValueError, match="action: must be 3 finite numbers"):
             env.step(bad)
     assert pickle.dumps(env.unwrapped._states) == before
@@ -194,3 +195,56 @@ def test_phase_pd_reads_the_flock_and_commands_shares() -> None:
     assert action.min() == -1.0  # the satellite that needs drag least flies low drag
     batch, _ = law.predict(np.stack([obs, obs]))
     assert batch.shape == (2, 12) and np.array_equal(batch[0], action)
+
+
+def test_lp_mpc_phases_a_flock_released_together_and_its_horizon_shrinks() -> None:
+    env = gym.make("PhaseDrag-v0", n_satellites=3, episode_days=120, **SIN2017)
+    law = CONTROLLERS["phase_lp_mpc"](altitude_km=475.0, preempt_duty=0.0, expected_free=1.0, prior_c1_m=100.0)
+    obs, info = env.reset(seed=0, options={"start_date": "2001-11-01"})  # solar maximum: strong authority
+    state, start, horizons = None, True, []
+    while True:
+        action, state = law.predict(obs, state, np.array([start]))
+        start = False
+        horizons.append(state[0].horizon)
+        obs, _, terminated, truncated, info = env.step(action)
+        if terminated or truncated:
+            break
+    assert terminated and info["phased"] and info["days_elapsed"] < 60  # 36 days measured
+    assert np.abs(info["phase_error_deg"]).max() <= 0.1
+    # the first plan (prior decay) is long; then, with the decay fitted, the horizon shrinks towards the end
+    # ([90, 29, 29, 28, 27, 24, ..., 12, 11, 13, 13, 8, ..., 2, 1] measured)
+    assert horizons[-1] <= 2 and sum(b > a for a, b in itertools.pairwise(horizons[1:])) <= 3
+
+
+def test_lp_mpc_plans_are_feasible_only_from_a_long_enough_horizon() -> None:
+    law = CONTROLLERS["phase_lp_mpc"]()
+    err, drift = np.array([-20.0, 20.0]), np.zeros(2)
+    lo, hi = np.zeros(2), np.ones(2)
+    assert law._lp(err, drift, 0.05, lo, hi, 5, soft=False) is None  # 40 deg apart cannot close in 5 days
+    plan = law._lp(err, drift, 0.05, lo, hi, 80, soft=False)
+    assert plan is not None and plan[0] > plan[1]  # the one behind its slot flies more drag (lower, faster)
+    soft = law._lp(err, drift, 0.05, lo, hi, 5, soft=True)
+    assert soft is not None and soft[0] == pytest.approx(1.0) and soft[1] == pytest.approx(0.0)
+
+
+def test_laws_reset_their_memory_at_episode_starts_and_batch() -> None:
+    env = gym.make("PhaseDrag-v0", n_satellites=4, **SHORT)
+    obs, _ = env.reset(seed=0)
+    law = CONTROLLERS["phase_lp_mpc"]()
+    one, state = law.predict(obs, None, np.array([True]))
+    batch, states = law.predict(np.stack([obs, obs]), None, np.array([True, True]))
+    assert np.array_equal(batch[0], one) and np.array_equal(batch[1], one) and len(states) == 2
+    again, _ = law.predict(obs, state, np.array([True]))  # a new episode: the same first plan
+    assert np.array_equal(again, one) and env.action_space.contains(one)
+
+
+def test_make_vec_syncs_copies_and_sb3_ppo_learns_on_it() -> None:
+    ppo = pytest.importorskip("stable_baselines3").PPO
+    venv = gym.make_vec("PhaseDrag-v0", num_envs=2, n_satellites=3, episode_days=4)
+    obs, _ = venv.reset(seed=0)
+    assert type(venv).__name__ == "SyncVectorEnv" and obs.shape == (2, 13)
+    model = ppo("MlpPolicy", gym.make("PhaseDrag-v0", n_satellites=3, episode_days=8), n_steps=64, batch_size=32,
+                n_epochs=1, seed=0, device="cpu")  # fmt: skip
+    model.learn(128)
+    action, _ = model.predict(obs[0], deterministic=True)
+    assert action.shape == (3,)

@@ -128,3 +128,43 @@ def test_bad_inputs_name_the_parameter() -> None:
         mean_latitude_rate(A, 0.5, e=1.5)
     with pytest.raises(ValueError, match="a: must be > 0"):
         relative_drift_rate(1.0, 0.0)
+
+
+def test_satellites_on_one_orbit_time_shifted_fit_one_mean_motion() -> None:
+    """Twelve states of one J2 orbit, a twelfth of a period apart, are one orbit: their fitted mean phases keep
+    equal gaps and their rates agree, because the fit separates the short-period terms once and twice an orbit
+    (a quadratic alone misses by 6e-3 deg and 0.06 deg/day)."""
+    fm = ForceModel()
+    y = _states([0.1])[0]
+    period = 2 * math.pi * math.sqrt(A**3 / MU_EARTH)
+    states = []
+    for _ in range(12):
+        states.append(y.copy())
+        _fly_one(fm, y, period / 12)
+    fleet = np.array(states)
+    for out in _fly(fm, fleet, 2):
+        gaps = np.degrees(np.diff(np.unwrap(out[:, F_PHASE])))
+        assert gaps.max() - gaps.min() < 1e-3
+        rates = np.degrees(out[:, F_RATE]) * DAY_S
+        assert rates.max() - rates.min() < 5e-3
+
+
+def _fly_one(fm: ForceModel, y: np.ndarray, seconds: float) -> None:
+    from orbit_gym.physics.integrators import DOP853, integrate_one
+
+    integrate_one(
+        y,
+        40,
+        seconds / 40,
+        DOP853,
+        fm.params,
+        fm.table,
+        1.0,
+        np.zeros(3),
+        False,
+        -R_EARTH,
+        0.0,
+        np.zeros((4, 6)),
+        0.0,
+        1.0,
+    )
