@@ -16,7 +16,11 @@ from typing import Any
 import numpy as np
 from gymnasium import spaces
 from numpy.typing import NDArray
-from pettingzoo import ParallelEnv
+
+try:
+    from pettingzoo import ParallelEnv
+except ImportError as e:  # pragma: no cover - pettingzoo comes with the multiagent extra
+    raise ImportError("orbit_gym.multiagent needs PettingZoo: pip install orbit_gym[multiagent]") from e
 
 from orbit_gym.envs.phase_drag import FEATURE_LIMIT, N_FEATURES, PhaseDragEnv
 
