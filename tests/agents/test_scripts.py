@@ -283,7 +283,7 @@ def test_unknown_policy_name_fails_cleanly(tmp_path: Path) -> None:
     assert (
         done.returncode == 2
         and "--policy 'pid': not a controller (noop, deadband, feedback, kalman_feedback, mpc, slot_deadband, "
-        "slot_mpc, phase_pd)"
+        "slot_mpc, phase_pd, phase_lp_mpc)"
         in done.stderr
     )
     assert not out.exists()
