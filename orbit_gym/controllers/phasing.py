@@ -69,9 +69,6 @@ class PhasePD(Controller):
         share = np.clip(c - c.min(axis=1, keepdims=True), 0.0, 1.0)
         return (2.0 * share - 1.0).astype(np.float32)
 
-    def act(self, obs: NDArray[np.float32], state: Any, episode_start: Any) -> tuple[NDArray[Any], Any]:
-        return self.command(obs), state
-
 
 @dataclass
 class _LPState:

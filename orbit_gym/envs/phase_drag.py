@@ -315,6 +315,7 @@ class PhaseDragEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
             else math.radians(c.inclination_deg)
         )
         self._h = DAY_S / c.substeps_per_day
+        # an NRLMSIS force evaluation costs ~10 of the evaluations run_parallel counts (270 ns against 30 ns)
         self._parallel = run_parallel(n, c.substeps_per_day * EVALUATIONS_PER_STEP["dop853"] * 10.0)
         self._floor = c.floor_altitude_km * 1e3
         self._states = np.zeros((n, 6))
@@ -358,7 +359,7 @@ class PhaseDragEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         self._err_prev = err
         self._has_reset = True
         obs = self._observe()
-        return obs, self._info(err, np.zeros(n), np.zeros(n), (0.0, 0.0, 0.0), False)
+        return obs, self._info(err, self._drift_deg_per_day(), np.zeros(n), np.zeros(n), (0.0, 0.0, 0.0), False)
 
     def step(self, action: Any) -> tuple[NDArray[np.float32], SupportsFloat, bool, bool, dict[str, Any]]:
         if not self._has_reset:
@@ -378,7 +379,8 @@ class PhaseDragEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         progress = np.abs(self._err_prev) - np.abs(err)
         loss_day = self._sma_prev - sma
         self._err_prev, self._sma_prev = err, sma
-        phased = self._phased(err)
+        drift = self._drift_deg_per_day()
+        phased = self._phased(err, drift)
         low = bool(np.any(self._out[:, F_STEPS] < c.substeps_per_day))
         terms = (
             c.reward_progress * float(progress.mean()),
@@ -387,7 +389,7 @@ class PhaseDragEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         )
         self._free = self._draw_free()
         truncated = self._days >= self.max_episode_steps
-        info = self._info(err, progress, loss_day, terms, phased)
+        info = self._info(err, drift, progress, loss_day, terms, phased)
         return self._observe(), float(sum(terms)), phased or low, truncated and not (phased or low), info
 
     @property
@@ -430,11 +432,10 @@ class PhaseDragEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         rate = self._out[:, F_RATE]
         return np.degrees(rate - rate.mean()) * DAY_S
 
-    def _phased(self, err: NDArray[np.float64]) -> bool:
+    def _phased(self, err: NDArray[np.float64], drift: NDArray[np.float64]) -> bool:
         c = self.config
         return bool(
-            np.all(np.abs(err) <= c.phase_tolerance_deg)
-            and np.all(np.abs(self._drift_deg_per_day()) <= c.drift_tolerance_deg_per_day)
+            np.all(np.abs(err) <= c.phase_tolerance_deg) and np.all(np.abs(drift) <= c.drift_tolerance_deg_per_day)
         )
 
     def _observe(self) -> NDArray[np.float32]:
@@ -460,6 +461,7 @@ class PhaseDragEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
     def _info(
         self,
         err: NDArray[np.float64],
+        drift: NDArray[np.float64],
         progress: NDArray[np.float64],
         loss_day: NDArray[np.float64],
         terms: tuple[float, float, float],
@@ -467,7 +469,7 @@ class PhaseDragEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
     ) -> dict[str, Any]:
         return {
             "phase_error_deg": err.copy(),
-            "drift_deg_per_day": self._drift_deg_per_day(),
+            "drift_deg_per_day": drift,
             "phased": phased,
             "days_elapsed": float(self._days),
             "altitude_loss_m": float((self._sma0 - self._sma_prev).mean()),
