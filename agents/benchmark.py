@@ -28,8 +28,14 @@ config.yml's `uses`) and:
   scenario, and its loss against the nominal run, paired per episode (on the realistic tasks; OrbitKeep-v0
   runs nominal only).
 
+The flock, PhaseDrag-v0 (agents/flock.py), runs `--flock-episodes` held-out flocks (default 20; a flock of
+365 daily decisions is 2-85 s a policy) with the same return statistics, plus the share phased, the days to
+phase (paired too), the altitude given up and the final error; its laws are `phase_pd` and `phase_lp_mpc`.
+
 Writes DIR/results.json, DIR/results.md and DIR/<env id>_profile.png, DIR/<env id>_iqm.png (staged, then
-moved in: a failed run leaves DIR as it was). Bad input exits with status 2 and one line.
+moved in: a failed run leaves DIR as it was). `--update` keeps the other tasks of an earlier run in DIR and
+replaces only the tasks evaluated now (each task's rows depend on it alone). Bad input exits with status 2
+and one line.
 """
 
 from __future__ import annotations
@@ -39,20 +45,23 @@ import shutil
 import sys
 import tempfile
 import time
-import warnings
 from pathlib import Path
 from typing import Any
 
+import flock
 import numpy as np
 from evaluate import Policy, load_policy, publish, run_episodes, table_cells
+from intervals import iqm_interval, mean_interval, return_columns
 from runs import ENTRANTS, MODEL, Parser, UserError, positive
 
-from orbit_gym import ENV_IDS
+from orbit_gym import ENV_IDS, FLOCK_IDS
 from orbit_gym.controllers import CONTROLLERS
 
 PRETRAINED = Path(__file__).resolve().parent / "pretrained"
 QUICK_EPISODES, QUICK_DAYS, QUICK_REPS = 4, 0.5, 500
 """--quick: episodes a task, episode length [days], bootstrap resamples"""
+QUICK_FLOCK_EPISODES, QUICK_FLOCK_DAYS = 2, 5.0
+"""--quick on the flock: flocks, and their days"""
 REPS = 20_000
 """bootstrap resamples of the full benchmark"""
 
@@ -61,8 +70,10 @@ def parse_args(argv: list[str] | None) -> Any:
     p = Parser(__doc__)
     p.add_argument("--out", type=Path, default=Path("results"), help="folder of results.json, results.md, plots")
     p.add_argument("--quick", action="store_true", help="4 episodes of half a day per task (a smoke run)")
-    p.add_argument("--env", action="append", choices=ENV_IDS, help="task ids (default: all)")
+    p.add_argument("--env", action="append", choices=ENV_IDS + FLOCK_IDS, help="task ids (default: all)")
     p.add_argument("--episodes", type=positive, default=50, help="held-out episodes per task")
+    p.add_argument("--flock-episodes", type=positive, default=flock.FLOCK_EPISODES, help="held-out flocks")
+    p.add_argument("--update", action="store_true", help="keep the other tasks of the results already in --out")
     p.add_argument("--seed", type=int, default=1000, help="episode k uses seed + k (held out: >= 1000)")
     p.add_argument("--pretrained", type=Path, default=PRETRAINED, help="folder of <env id>/<entrant>/seed<k>/")
     p.add_argument(
@@ -117,30 +128,6 @@ def policies_for(env_id: str, pretrained: Path, n: int, notes: list[str]) -> dic
     return found
 
 
-def iqm_interval(scores: np.ndarray, reps: int) -> tuple[float, float, float]:
-    """(IQM, low, high) of a (runs, 1) score matrix: rliable's stratified bootstrap, 95 %, fixed seed."""
-    from rliable import library as rly
-    from rliable import metrics
-
-    with warnings.catch_warnings():  # rliable 1.2 hands arch its random_state, which arch 7 deprecates
-        warnings.filterwarnings("ignore", "random_state is deprecated", FutureWarning)
-        point, interval = rly.get_interval_estimates(
-            {"x": scores},
-            lambda x: np.array([metrics.aggregate_iqm(x)]),
-            reps=reps,
-            random_state=np.random.RandomState(0),
-        )
-    return float(point["x"][0]), float(interval["x"][0, 0]), float(interval["x"][1, 0])
-
-
-def mean_interval(values: np.ndarray, reps: int) -> tuple[float, float, float]:
-    """(mean, low, high): percentile bootstrap of the mean, 95 %, fixed seed."""
-    rng = np.random.default_rng(0)
-    means = values[rng.integers(0, len(values), (reps, len(values)))].mean(axis=1)
-    low, high = np.percentile(means, [2.5, 97.5])
-    return float(values.mean()), float(low), float(high)
-
-
 def evaluate_task(
     env_id: str, policies: dict[str, list[Policy]], episodes: int, seed: int, env_kwargs: dict[str, Any], reps: int
 ) -> dict[str, Any]:
@@ -170,12 +157,7 @@ def evaluate_task(
         row = {
             "kind": "classical" if name in classical else "trained",
             "uses": list(policies[name][0].uses or []),
-            "runs": [p.name for p in policies[name]],
-            "return_iqm": iqm[name][0],
-            "return_iqm_ci95": [iqm[name][1], iqm[name][2]],
-            "return_mean": float(r.mean()),
-            "return_mean_per_run": r.mean(axis=1).tolist(),
-            "returns": r.tolist(),
+            **return_columns([p.name for p in policies[name]], iqm[name], r),
             "paired_vs_best_classical": None,
             "time_in_band": float(metric("time_in_band").mean()),
             "rms_sma_error_m": float(metric("rms_sma_error_m").mean()),
@@ -326,6 +308,8 @@ def headline(results: dict[str, Any]) -> str:
         "|---|---|---|---|---|---|",
     ]
     for env_id, task in results["tasks"].items():
+        if task.get("flock"):
+            continue
         rows = task["policies"]
         law = task["best_classical"]
         trained = {n: r for n, r in rows.items() if r["kind"] == "trained"}
@@ -344,6 +328,22 @@ def headline(results: dict[str, Any]) -> str:
             cells += ["—", "—"]
         lines.append(f"| {env_id} | " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
+
+
+def section(env_id: str, task: dict[str, Any], results: dict[str, Any]) -> str:
+    """The markdown of one task of `results` (and its shifts), from its stored rows."""
+    if task.get("flock"):
+        return flock.markdown(task, results.get("flock_episodes", flock.FLOCK_EPISODES), results["seed"])
+    text = markdown(env_id, task, results["episodes"], results["seed"])
+    return text + ("\n" + shift_markdown(env_id, task) if "shifts" in task else "")
+
+
+def previous_results(out: Path, tasks: list[str]) -> dict[str, Any]:
+    """--update: the results already in `out` (UserError when there are none)."""
+    path = out / "results.json"
+    if not path.is_file() or not (out / "results.md").is_file():
+        raise UserError(f"--update: {path} or results.md not found (nothing to update)")
+    return dict(json.loads(path.read_text()))
 
 
 def _span(q: dict[str, float], fmt: str) -> str:
@@ -412,8 +412,16 @@ def main(argv: list[str] | None = None) -> int:
             raise UserError(f"--seed: {args.seed} overlaps the training and tuning seeds (use >= 1000)")
         if not args.pretrained.is_dir():
             raise UserError(f"--pretrained: {args.pretrained} is not a folder")
-        tasks = args.env or list(ENV_IDS)
-        policies = {env_id: policies_for(env_id, args.pretrained, episodes, notes) for env_id in tasks}
+        tasks = args.env or list(ENV_IDS + FLOCK_IDS)
+        policies: dict[str, Any] = {
+            env_id: flock.policies_for(args.pretrained, notes)
+            if flock.is_flock(env_id)
+            else policies_for(env_id, args.pretrained, episodes, notes)
+            for env_id in tasks
+        }
+        earlier = previous_results(args.out, tasks) if args.update else None
+        if earlier is not None and (earlier["seed"], earlier["quick"]) != (args.seed, args.quick):
+            raise UserError(f"--update: {args.out} holds a run of --seed {earlier['seed']} (quick: {earlier['quick']})")
     except UserError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
@@ -423,20 +431,34 @@ def main(argv: list[str] | None = None) -> int:
 
     torch.set_num_threads(1)
     started = time.time()
+    flocks = QUICK_FLOCK_EPISODES if args.quick else args.flock_episodes
+    flock_kwargs = {"episode_days": QUICK_FLOCK_DAYS} if args.quick else {}
     results = {
         "episodes": episodes,
+        "flock_episodes": flocks,
         "seed": args.seed,
         "quick": args.quick,
         "env_kwargs": env_kwargs,
         "bootstrap_reps": reps,
         "tasks": {},
     }
-    sections = []
+    if earlier is not None:  # --update: the tasks not evaluated now, as published
+        results["tasks"] = {k: v for k, v in earlier["tasks"].items() if k not in tasks}
+    sections = [section(env_id, task, results) for env_id, task in results["tasks"].items()]
     args.out.parent.mkdir(parents=True, exist_ok=True)
     staging = Path(tempfile.mkdtemp(prefix=".bench-", dir=args.out.parent))
     try:
         files = ["results.json", "results.md"]
+        if earlier is not None:
+            files += [f for f in earlier.get("files", []) if f not in files and f.split("_")[0] in results["tasks"]]
+            for f in files[2:]:
+                shutil.copy2(args.out / f, staging / f)
         for env_id in tasks:
+            if flock.is_flock(env_id):
+                task = flock.evaluate(policies[env_id], flocks, args.seed, flock_kwargs, reps)
+                results["tasks"][env_id] = task
+                sections.append(flock.markdown(task, flocks, args.seed))
+                continue
             task = evaluate_task(env_id, policies[env_id], episodes, args.seed, env_kwargs, reps)
             results["tasks"][env_id] = task
             sections.append(markdown(env_id, task, episodes, args.seed))
@@ -452,8 +474,16 @@ def main(argv: list[str] | None = None) -> int:
         results["seconds"] = time.time() - started
         results["files"] = files
         command = "python agents/benchmark.py" + (" --quick" if args.quick else "")
-        command += "".join(f" --shift {name}" for name in shifts) + " --out DIR"
-        head = f"Made by `{command}` in {results['seconds']:.0f} s.\n\n"
+        command += "".join(f" --env {e}" for e in args.env or [])
+        command += "".join(f" --shift {name}" for name in shifts) + (" --update" if args.update else "") + " --out DIR"
+        made = f"Made by `{command}` in {results['seconds']:.0f} s."
+        if earlier is not None:
+            before = earlier.get("made_by") or [(args.out / "results.md").read_text().split("\n\n", 1)[0]]
+            results["made_by"] = [line for line in before if not line.startswith(tuple(tasks))]
+            results["made_by"].append(f"{', '.join(tasks)}: {made}")
+        else:
+            results["made_by"] = [made]
+        head = "\n".join(results["made_by"]) + "\n\n"  # one paragraph (the docs' pages drop it)
         (staging / "results.md").write_text(head + "\n".join([headline(results), *sections]))
         (staging / "results.json").write_text(json.dumps(results, indent=1))
         publish(staging, args.out, "results.json")

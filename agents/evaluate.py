@@ -6,7 +6,9 @@
 `--env` is the task (default: the one the trained policies were trained on,
 else OrbitKeep-v0); a controller must read that task's observation
 (`noop`, `deadband`, `feedback`, `kalman_feedback`, `mpc` on the band tasks;
-`slot_deadband`, `slot_mpc` and `noop` on SlotKeep-v0). `--policy` is
+`slot_deadband`, `slot_mpc` and `noop` on SlotKeep-v0; `phase_pd` and
+`phase_lp_mpc` on the flock, PhaseDrag-v0, whose policies are controllers
+and run folders, evaluated as agents/benchmark.py does: agents/flock.py). `--policy` is
 repeatable: a controller, a training run folder (its model.zip; PPO,
 RecurrentPPO or SAC, as its config.yml says), or a model file: model.zip,
 best_model.zip, a checkpoint
@@ -62,7 +64,7 @@ from runs import (
     stats_for,
 )
 
-from orbit_gym import ENV_IDS
+from orbit_gym import ENV_IDS, FLOCK_IDS
 from orbit_gym.controllers import CONTROLLERS
 from orbit_gym.envs import vector_env_class
 
@@ -461,7 +463,10 @@ def parse_args(argv: list[str] | None) -> Any:
     p.add_argument("--seed", type=int, default=1000, help="episode k uses seed + k")
     p.add_argument("--out", type=Path, default=Path("eval"))
     p.add_argument(
-        "--env", choices=ENV_IDS, default=None, help="task id (default: the trained policies', else OrbitKeep-v0)"
+        "--env",
+        choices=ENV_IDS + FLOCK_IDS,
+        default=None,
+        help="task id (default: the trained policies', else OrbitKeep-v0)",
     )
     p.add_argument("--env-kwargs", type=env_kwargs_arg, default=None, help="JSON: the env of every policy")
     p.add_argument(
@@ -484,6 +489,8 @@ def main(argv: list[str] | None = None) -> int:
         for k in args.video:
             if not 0 <= k < args.episodes:
                 raise UserError(f"--video: episode {k} is not in 0..{args.episodes - 1} (--episodes {args.episodes})")
+        if args.env in FLOCK_IDS or any(flock_run(spec) for spec in args.policy):
+            return flock_main(args, notes)
         policies = [load_policy(spec, args.episodes, args.env_kwargs, notes) for spec in args.policy]
         names = [p.name for p in policies]
         if len(set(names)) != len(names):
@@ -539,6 +546,59 @@ def main(argv: list[str] | None = None) -> int:
                 steps = results[p.name]["max_steps"]
                 record_video(p, args.seed + k, p.env_kwargs or {}, steps, staging / f"{p.name}_episode{k}.mp4", env_id)
                 report["files"].append(f"{p.name}_episode{k}.mp4")
+        (staging / "metrics.json").write_text(json.dumps(report, indent=2))
+        publish(staging, args.out, "metrics.json")
+    finally:
+        shutil.rmtree(staging, ignore_errors=True)
+    print((args.out / "metrics.md").read_text())
+    return 0
+
+
+def flock_run(spec: str) -> bool:
+    """Whether `spec` is a run folder (or its model) trained on the flock."""
+    path = Path(spec.partition("::")[0])
+    config = run_config(path / MODEL if path.is_dir() else path) if path.exists() else None
+    return config is not None and str(config.get("env_id")) in FLOCK_IDS
+
+
+def flock_main(args: Any, notes: list[str]) -> int:
+    """The flock's evaluation: laws and run folders on the same flocks (agents/flock.py); metrics.json and
+    metrics.md (its table, IQM and paired intervals as the benchmark's). Raises UserError on bad input."""
+    import flock
+    import yaml
+
+    policies: dict[str, list[flock.FlockPolicy]] = {}
+    for spec in args.policy:
+        path = Path(spec)
+        if spec in CONTROLLERS:
+            if "PhaseDrag-v0" not in CONTROLLERS[spec].tasks:
+                raise UserError(f"--policy {spec}: reads the observation of {', '.join(CONTROLLERS[spec].tasks)}")
+            policy = flock.FlockPolicy(spec, CONTROLLERS[spec]())
+        elif path.is_dir() and (path / CONFIG).is_file() and flock_run(spec):
+            policy = flock.load(path, yaml.safe_load((path / CONFIG).read_text()), notes)
+        else:
+            raise UserError(
+                f"--policy {spec!r}: on PhaseDrag-v0, a controller (phase_pd, phase_lp_mpc) or a run folder"
+            )
+        if policy.name in policies:
+            raise UserError(f"--policy: two policies share the name {policy.name}; rename a run folder")
+        policies[policy.name] = [policy]
+    if args.video:
+        raise UserError("--video: PhaseDrag-v0 has no video; its docs page shows the flock's animation")
+    if args.env_kwargs is not None:
+        flock.check_kwargs(args.env_kwargs)
+    for note in notes:
+        print(f"note: {note}")
+    import torch
+
+    torch.set_num_threads(1)
+    task = flock.evaluate(policies, args.episodes, args.seed, args.env_kwargs or {}, 2000)
+    report = {"env_id": "PhaseDrag-v0", "episodes": args.episodes, "seed": args.seed, "env_kwargs": args.env_kwargs,
+              **task, "files": ["metrics.json", "metrics.md"]}  # fmt: skip
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    staging = Path(tempfile.mkdtemp(prefix=".eval-", dir=args.out.parent))
+    try:
+        (staging / "metrics.md").write_text(flock.markdown(task, args.episodes, args.seed))
         (staging / "metrics.json").write_text(json.dumps(report, indent=2))
         publish(staging, args.out, "metrics.json")
     finally:

@@ -70,6 +70,36 @@ class EpisodeMetrics(BaseCallback):
         )
 
 
+class FlockMetrics(EpisodeMetrics):
+    """EpisodeMetrics of PhaseDrag-v0: per finished flock, its return (per sub-env: a shared policy's agents
+    each count), whether it phased, its days and the altitude it gave up (`orbit/` in TensorBoard)."""
+
+    def _on_step(self) -> bool:
+        for info, done in zip(self.locals["infos"], self.locals["dones"], strict=True):
+            if done:
+                self.episodes.append(
+                    {
+                        "return": float(info.get("episode", {}).get("r", np.nan)),
+                        "phased": float(info.get("phased", False)),
+                        "days": float(info.get("days_elapsed", np.nan)),
+                        "altitude_loss_km": float(info.get("altitude_loss_m", np.nan)) / 1e3,
+                    }
+                )
+        return True
+
+    def means(self) -> dict[str, float]:
+        return {k: float(np.mean([e[k] for e in self.episodes])) for k in self.episodes[0]} if self.episodes else {}
+
+    def line(self) -> str:
+        m = self.means()
+        if not m:
+            return "no training episode finished yet"
+        return (
+            f"last {len(self.episodes)} training episodes: return {m['return']:.1f}, phased "
+            f"{100 * m['phased']:.0f} %, {m['days']:.0f} days, altitude lost {m['altitude_loss_km']:.1f} km"
+        )
+
+
 class PrintEvaluation(BaseCallback):
     """After each evaluation: one console line with its result and the training episodes' metrics."""
 

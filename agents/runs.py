@@ -46,6 +46,7 @@ ENTRANTS: dict[str, tuple[str, str]] = {
     "kalman_ppo": ("ppo", "kalman_ppo.yml"),
     "residual_ppo": ("ppo", "residual_ppo.yml"),
     "bc_ppo": ("ppo", "bc_ppo.yml"),
+    "shared_ppo": ("ppo", "shared_ppo.yml"),
 }
 """the benchmark's learning entrants: name -> (algorithm, its hyperparameter file in agents/hyperparams/); an
 entrant's wrappers (orbit_gym.wrappers) are in its file, its shipped runs in pretrained/<env id>/<name>/"""

@@ -3,12 +3,15 @@
     python agents/train.py --algo ppo --env OrbitKeep-v0 --out runs/ppo --seed 0
     python agents/train.py --algo recurrent_ppo --env OrbitKeepRealistic-v0 --out runs/rppo
     python agents/train.py --algo sac --env SlotKeep-v0 --out runs/sac
+    python agents/train.py --env PhaseDrag-v0 --hyperparams agents/hyperparams/shared_ppo.yml --out runs/flock
 
 Hyperparameters come from agents/hyperparams/<algo>.yml (keyed by env id, in
 rl-baselines3-zoo's format, `lin_<x>` for a linearly falling learning rate or
 clip range) and can be overridden on the command line. An entry's `wrappers`
 put the policy behind orbit_gym.wrappers; its `demonstrations` start PPO from
-a behaviour clone of a classical law (agents/demonstrations.py). The
+a behaviour clone of a classical law (agents/demonstrations.py). On the flock
+(PhaseDrag-v0, PPO only) an entry's `multiagent` key trains one policy shared
+by every satellite on the PettingZoo env (agents/flock.py). The
 run folder holds what reproduces and reloads the run (agents/runs.py):
 config.yml (algorithm, task, seed, env kwargs, hyperparameters, run
 settings), model.zip + vecnormalize.pkl, best_model.zip +
@@ -37,6 +40,7 @@ from pathlib import Path
 from typing import Any
 
 import demonstrations
+import flock
 import yaml
 from runs import (
     ALGOS,
@@ -58,7 +62,7 @@ from runs import (
     stored_run,
 )
 
-from orbit_gym import ENV_IDS
+from orbit_gym import ENV_IDS, FLOCK_IDS
 
 ENV_ID = "OrbitKeep-v0"
 """the default task"""
@@ -129,7 +133,7 @@ def parse_args(argv: list[str] | None = None) -> Any:
     p = Parser(__doc__)
     p.add_argument("--algo", choices=ALGOS, default=None, help="algorithm of a new run (default ppo)")
     p.add_argument("--out", type=Path, default=None, help="run folder (created; default runs/<algo>)")
-    p.add_argument("--env", choices=ENV_IDS, default=None, help=f"task id of a new run (default {ENV_ID})")
+    p.add_argument("--env", choices=ENV_IDS + FLOCK_IDS, default=None, help=f"task id of a new run (default {ENV_ID})")
     p.add_argument("--seed", type=int, default=None, help="seed of a new run (default 0)")
     p.add_argument("--total-timesteps", type=positive, help="override n_timesteps (also when resuming)")
     p.add_argument("--n-envs", type=positive, help="override n_envs (a new run only)")
@@ -186,8 +190,11 @@ def plan(args: Any) -> tuple[dict[str, Any], Path | None, Path | None, list[str]
         if args.n_envs is not None:
             hp["n_envs"] = args.n_envs
         env_kwargs = {} if args.env_kwargs is None else args.env_kwargs
-        check_env_kwargs(env_kwargs, env_id=env_id)
         config = {"algo": algo, "env_id": env_id, "seed": 0 if args.seed is None else args.seed}
+        if flock.is_flock(env_id):
+            flock_entry(config, hp, env_kwargs)
+            return finish_plan(args, config, hp, (None, None), notes)
+        check_env_kwargs(env_kwargs, env_id=env_id)
         config["env_kwargs"] = env_kwargs
         config["wrappers"] = check_wrappers(hp.pop("wrappers", None) or [], env_id)
         if "env_wrapper" in hp:  # rl-baselines3-zoo's key, naming orbit_gym.wrappers' shells
@@ -207,11 +214,44 @@ def plan(args: Any) -> tuple[dict[str, Any], Path | None, Path | None, list[str]
         config["hyperparams"] = hp
         config["run"] = {}
         source = (None, None)
+    return finish_plan(args, config, hp, source, notes)
+
+
+def flock_entry(config: dict[str, Any], hp: dict[str, Any], env_kwargs: dict[str, Any]) -> None:
+    """A new PhaseDrag-v0 run's config: PPO, no wrappers or demonstrations; centralised, or with the entry's
+    `multiagent` key one policy shared by every satellite (agents/flock.py)."""
+    env_kwargs = {**hp.pop("env_kwargs", {}), **env_kwargs}  # the entry's training kwargs, the command line's over them
+    flock.check_kwargs(env_kwargs)
+    if config["algo"] != "ppo":
+        raise UserError(f"--algo: PhaseDrag-v0's entrants are PPO (got {config['algo']})")
+    for key in ("wrappers", "env_wrapper", "demonstrations"):
+        if hp.get(key):
+            raise UserError(f"--hyperparams: PhaseDrag-v0 takes no {key}")
+        hp.pop(key, None)
+    config["env_kwargs"] = env_kwargs
+    config["wrappers"] = []
+    multiagent = flock.check_multiagent(hp.pop("multiagent", None))
+    if multiagent is not None:
+        config["multiagent"] = multiagent
+    config["uses"] = []
+    config["hyperparams"] = hp
+    config["run"] = {}
+
+
+def finish_plan(
+    args: Any, config: dict[str, Any], hp: dict[str, Any], source: tuple[Path | None, Path | None], notes: list[str]
+) -> tuple[dict[str, Any], Path | None, Path | None, list[str]]:
+    """The budget and run settings of `plan` (from the command line over the stored or new config)."""
     if args.total_timesteps is not None:
         hp["n_timesteps"] = args.total_timesteps
     for name in ("learning_rate", "clip_range"):
         schedule(hp.get(name))  # a bad lin_<x> is an input error before anything is written
-    rollout = int(hp.get("n_steps", 1)) * int(hp["n_envs"])
+    per = (
+        flock.agents_per_flock(config["env_kwargs"], config.get("multiagent"))
+        if flock.is_flock(config["env_id"])
+        else 1
+    )
+    rollout = int(hp.get("n_steps", 1)) * int(hp["n_envs"]) * per  # SB3 counts every agent's step
     total = int(hp["n_timesteps"])
     if total % rollout:
         total = -(-total // rollout) * rollout
@@ -224,7 +264,7 @@ def plan(args: Any) -> tuple[dict[str, Any], Path | None, Path | None, list[str]
             run[name] = given
     run.setdefault("eval_freq", min(100_000, max(rollout, total // 10)))
     run.setdefault("checkpoint_freq", min(200_000, max(rollout, total // 5)))
-    run.setdefault("eval_episodes", 8)
+    run.setdefault("eval_episodes", flock.EVAL_EPISODES if flock.is_flock(config["env_id"]) else 8)
     for name, what in (("eval_freq", "no evaluation"), ("checkpoint_freq", "no checkpoint")):
         if run[name] > total:
             notes.append(f"warning: {name} {run[name]:,} > n_timesteps {total:,}: {what} will be written")
@@ -281,7 +321,7 @@ def main(argv: list[str] | None = None) -> int:
         print(note, file=sys.stderr)
 
     import torch
-    from feedback import EpisodeMetrics, PrintEvaluation, learning_curve, summary
+    from feedback import EpisodeMetrics, FlockMetrics, PrintEvaluation, learning_curve, summary
     from stable_baselines3.common.callbacks import BaseCallback, CallbackList, CheckpointCallback, EvalCallback
     from stable_baselines3.common.vec_env import VecNormalize
 
@@ -301,13 +341,18 @@ def main(argv: list[str] | None = None) -> int:
     hp, run, env_kwargs, seed = config["hyperparams"], config["run"], config["env_kwargs"], int(config["seed"])
     algo = str(config.get("algo", "ppo"))
     algo_cls = algo_class(algo)
-    n_envs = int(hp["n_envs"])
     env_id = config["env_id"]
+    n_envs = int(hp["n_envs"])
     wrappers = config.get("wrappers") or []
-    train_env = make_sb3_vec_env(env_id, n_envs, seed=seed, wrappers=wrappers, **env_kwargs)
-    eval_env = make_sb3_vec_env(
-        env_id, min(run["eval_episodes"], 8), seed=seed + 10_000, wrappers=wrappers, **env_kwargs
-    )
+    eval_episodes = run["eval_episodes"]
+    if flock.is_flock(env_id):
+        multiagent = config.get("multiagent")
+        train_env = flock.vec_env(env_kwargs, multiagent, n_envs, seed)
+        eval_env = flock.vec_env(env_kwargs, multiagent, 1, seed + 10_000)
+        eval_episodes *= flock.agents_per_flock(env_kwargs, multiagent)  # SB3 counts each agent's episode
+    else:
+        train_env = make_sb3_vec_env(env_id, n_envs, seed=seed, wrappers=wrappers, **env_kwargs)
+        eval_env = make_sb3_vec_env(env_id, min(eval_episodes, 8), seed=seed + 10_000, wrappers=wrappers, **env_kwargs)
     if hp.get("normalize", False):
         if source_stats is not None:
             train_env = VecNormalize.load(str(source_stats), train_env)
@@ -334,13 +379,14 @@ def main(argv: list[str] | None = None) -> int:
     with open(out / "command.txt", "a") as f:
         f.write(shlex.join([sys.executable, *sys.argv]) + "\n")
 
-    metrics = EpisodeMetrics()
+    n_envs = train_env.num_envs  # SB3's count: a shared policy's every agent
+    metrics = FlockMetrics() if flock.is_flock(env_id) else EpisodeMetrics()
     callbacks = CallbackList(
         [
             metrics,
             EvalCallback(
                 eval_env,
-                n_eval_episodes=run["eval_episodes"],
+                n_eval_episodes=eval_episodes,
                 eval_freq=max(1, run["eval_freq"] // n_envs),
                 best_model_save_path=str(out),
                 log_path=str(out),

@@ -30,7 +30,7 @@ from typing import Any
 import yaml
 from runs import CONFIG, ENTRANTS, MODEL, NOT_SHIPPED, STATS, Parser, positive
 
-from orbit_gym import ENV_IDS
+from orbit_gym import ENV_IDS, FLOCK_IDS
 
 HERE = Path(__file__).resolve().parent
 SHIPPED = HERE / "pretrained"
@@ -40,7 +40,7 @@ KEEP = (CONFIG, MODEL, STATS, "evaluations.npz", "learning_curve.png", "command.
 
 def parse_args(argv: list[str] | None) -> Any:
     p = Parser(__doc__)
-    p.add_argument("--env", action="append", choices=ENV_IDS, help="task ids (default: all)")
+    p.add_argument("--env", action="append", choices=ENV_IDS + FLOCK_IDS, help="task ids (default: all)")
     p.add_argument("--entrant", "--algo", dest="entrant", action="append", choices=list(ENTRANTS),
                    help="entrants (default: all)")  # fmt: skip
     p.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
@@ -59,7 +59,7 @@ def report(shipped: Path) -> str:
     """Markdown: per (task, algorithm) the budget, wall time (with any demonstrations) and training fps of each
     shipped seed (from train.log)."""
     lines = ["| task | entrant | steps | wall time per seed [min] | fps per seed |", "|---|---|---|---|---|"]
-    for env_id in ENV_IDS:
+    for env_id in ENV_IDS + FLOCK_IDS:
         for algo in ENTRANTS:
             found = []
             for log in sorted((shipped / env_id / algo).glob("seed*/train.log")):
@@ -118,7 +118,7 @@ def planned(envs: list[str] | None, entrants: list[str] | None, seeds: list[int]
     return [
         (env_id, entrant, seed)
         for entrant in (entrants or ENTRANTS)
-        for env_id in (envs or ENV_IDS)
+        for env_id in (envs or ENV_IDS + FLOCK_IDS)
         if has_entry(entrant, env_id) and (named or (env_id, entrant) not in NOT_SHIPPED)
         for seed in seeds
     ]

@@ -21,7 +21,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "agents"))  # the benchmark's statistics
 
-from benchmark import iqm_interval, mean_interval
+from intervals import iqm_interval, mean_interval
 
 import orbit_gym  # noqa: F401
 from orbit_gym.controllers import CONTROLLERS

@@ -11,7 +11,8 @@ build runs.
   README.md (one source for the text both show), its headings moved down to
   fit and its images copied into the site.
 - `<!-- benchmark -->` is replaced by the published benchmark's tables
-  (`agents/pretrained/benchmark/results.md`) and its performance profiles.
+  (`agents/pretrained/benchmark/results.md`) and its performance profiles;
+  `<!-- benchmark: ENV_ID -->` by that task's section of them.
 """
 
 from __future__ import annotations
@@ -147,50 +148,27 @@ def task_page(env_id: str, target: str, controller: str) -> str:
 
 def flock_gif(path: Path, days_per_frame: int = 5) -> None:
     """An animated GIF of PhaseDrag-v0 (12 satellites from 2014-03-01, seed 1000) flown by `phase_lp_mpc`: the
-    flock on its ring in the flock's frame (slots as ticks), and every satellite's slot error over time."""
-    import matplotlib
-
-    matplotlib.use("Agg")
+    env's own frames (render_mode "rgb_array"): the flock on its ring in the flock's frame (slots as ticks),
+    and every satellite's slot error over time."""
     import gymnasium as gym
-    import matplotlib.pyplot as plt
     import numpy as np
     from PIL import Image
 
     from orbit_gym.controllers import CONTROLLERS
-    from orbit_gym.envs.phase_drag import slot_offsets_deg
 
-    env = gym.make("PhaseDrag-v0")
+    env = gym.make("PhaseDrag-v0", render_mode="rgb_array")
     law = CONTROLLERS["phase_lp_mpc"]()
-    obs, info = env.reset(seed=1000, options={"start_date": "2014-03-01"})
-    slots = slot_offsets_deg(12)[env.unwrapped.slots]
-    history, state, start = [info["phase_error_deg"]], None, np.ones(1, dtype=bool)
+    obs, _ = env.reset(seed=1000, options={"start_date": "2014-03-01"})
+    frames, state, start, day = [Image.fromarray(env.render())], None, np.ones(1, dtype=bool), 0
     while True:
         action, state = law.predict(obs, state, start)
         start = np.zeros(1, dtype=bool)
-        obs, _, terminated, truncated, info = env.step(action)
-        history.append(info["phase_error_deg"])
+        obs, _, terminated, truncated, _ = env.step(action)
+        day += 1
+        if terminated or truncated or day % days_per_frame == 0:
+            frames.append(Image.fromarray(env.render()))
         if terminated or truncated:
             break
-    errors = np.array(history)
-    frames = []
-    for day in [*range(0, len(errors), days_per_frame), len(errors) - 1]:
-        fig = plt.figure(figsize=(8.0, 3.6), dpi=80)
-        ring = fig.add_subplot(1, 2, 1, projection="polar")
-        ring.scatter(np.radians(slots), np.ones(12), marker="|", s=200, color="0.6")
-        ring.scatter(np.radians(slots + errors[day]), np.ones(12), s=30, color="tab:blue")
-        ring.set_ylim(0, 1.2)
-        ring.set_yticks([])
-        ring.set_title(f"day {day}: the flock and its slots", fontsize=9)
-        ax = fig.add_subplot(1, 2, 2)
-        ax.plot(np.arange(day + 1), errors[: day + 1], lw=1)
-        ax.set_xlim(0, len(errors))
-        ax.set_ylim(-180, 180)
-        ax.set_xlabel("days")
-        ax.set_ylabel("slot error [deg]")
-        fig.tight_layout()
-        fig.canvas.draw()
-        frames.append(Image.fromarray(np.asarray(fig.canvas.buffer_rgba())[..., :3]))
-        plt.close(fig)
     palette = [f.convert("P", palette=Image.Palette.ADAPTIVE, colors=64) for f in frames]
     palette[0].save(path, save_all=True, append_images=palette[1:], duration=150, loop=0, optimize=True)
 
@@ -276,4 +254,5 @@ def on_page_markdown(markdown: str, page: Any, config: Any, files: Files) -> str
         return re.sub(r"!\[([^\]]*)\]\(([^)]+\.png)\)", rf"![\1]({up}readme/\2)", text)
 
     markdown = markdown.replace("<!-- benchmark -->", benchmark_tables(up))
+    markdown = re.sub(r"<!-- benchmark: (\S+) -->", lambda m: benchmark_section(m.group(1)), markdown)
     return re.sub(r"<!-- readme(?::(\d))?: (.*?) -->", include, markdown)

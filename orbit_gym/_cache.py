@@ -30,6 +30,7 @@ STAMP = "orbit_gym-sources.sha256"
 NO_KERNELS = (
     "wrappers.py",
     "render.py",
+    "render_flock.py",
     "sb3.py",
     "rllib.py",
     "_registration.py",

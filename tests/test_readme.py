@@ -112,6 +112,13 @@ def test_realistic_tasks_blocks_run_and_print_what_they_say(page: str, heading: 
     assert printed.splitlines() == said
 
 
+def test_the_flocks_shared_policy_block_runs() -> None:
+    pytest.importorskip("pettingzoo")
+    (block,) = blocks(section("docs/tasks/phase_drag.md", "Learning"))
+    printed, _ = run(block, "phase_drag.md")
+    assert f"# {printed.strip()}" in block  # the comment says what it prints
+
+
 def test_wrappers_block_runs() -> None:
     block = blocks(section("docs/agents.md", "Learning entrants: memory, the onboard filter, residual control"))[0]
     printed, _ = run(block, "agents.md")

@@ -57,3 +57,30 @@ OrbitKeepRealistic-v1:
 SlotKeep-v1:
   <<: *slot_v0
   env_wrapper: orbit_gym.wrappers.AlongTrack
+
+# PhaseDrag-v0 (the flock, centralised): one policy sets the 12 satellites' high-drag shares from the whole
+# flock's observation. A flock day costs ~10-20 ms here (12 satellites x 200 DOP853 steps of NRLMSIS drag,
+# one core), so the budget is small in episodes: 36,500 decisions (100 flocks of 365 days, ~15 min a seed,
+# two at a time). Not tuned (no budget left for a search at this cost): rollouts of two flocks' whole
+# episodes, a horizon of ~200 days (gamma 0.995: phasing takes 250), a small initial noise (a random share
+# is a random altitude loss).
+PhaseDrag-v0:
+  n_envs: 2
+  n_timesteps: 36500
+  policy: MlpPolicy
+  normalize: true
+  n_steps: 365
+  batch_size: 365
+  n_epochs: 10
+  gamma: 0.995
+  gae_lambda: 0.95
+  learning_rate: 0.0003
+  clip_range: 0.2
+  ent_coef: 0.0
+  vf_coef: 0.5
+  max_grad_norm: 0.5
+  policy_kwargs:
+    log_std_init: -1.0
+    net_arch:
+      pi: [128, 128]
+      vf: [128, 128]

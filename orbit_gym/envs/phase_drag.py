@@ -258,8 +258,8 @@ class PhaseDragEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
     ## Rewards
 
     A sum of named terms (in `info`): `reward_progress` x the day's fall of the mean |phase error| [deg]
-    (truth), minus `reward_altitude` x the day's mean altitude loss [km], plus `reward_success` once the
-    flock is phased.
+    (truth), minus `reward_altitude` x the day's mean altitude loss [km] (a satellite that re-entered counts
+    its orbit down to the floor), plus `reward_success` once the flock is phased.
 
     ## Starting State
 
@@ -275,7 +275,9 @@ class PhaseDragEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
 
     ## Arguments
 
-    `gym.make("PhaseDrag-v0", n_satellites=12, **kwargs)`: the fields of `PhaseDragConfig`.
+    `gym.make("PhaseDrag-v0", n_satellites=12, render_mode=None, **kwargs)`: the fields of `PhaseDragConfig`;
+    `render_mode="rgb_array"` makes `render()` return a frame of the flock on its ring (slots as ticks) and
+    every satellite's slot error so far (`orbit_gym.render_flock`).
     `reset(options={"start_date": "2016-03-01"})` pins the start date.
 
     ## Info
@@ -290,12 +292,14 @@ class PhaseDragEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
     - v0: first version.
     """
 
-    metadata = {"render_modes": [], "render_fps": 4}  # noqa: RUF012 (gymnasium's convention)
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 4}  # noqa: RUF012 (gymnasium's convention)
 
     def __init__(self, render_mode: str | None = None, **kwargs: Any) -> None:
-        if render_mode is not None:
-            raise ValueError(f"render_mode: PhaseDrag-v0 renders nothing yet; must be None (got {render_mode!r})")
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(f"render_mode: must be None or 'rgb_array' (got {render_mode!r})")
         self.render_mode = render_mode
+        self._errors: list[NDArray[np.float64]] = []
+        self._renderer: Any = None
         self.config = c = PhaseDragConfig.from_kwargs(**kwargs)
         n = c.n_satellites
         self.n_satellites = n
@@ -322,6 +326,11 @@ class PhaseDragEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         self._out = np.zeros((n, N_FLEET_OUT))
         self.last_observation = np.zeros(self.observation_space.shape, np.float32)
         self._has_reset = False
+
+    def __getstate__(self) -> dict[str, Any]:
+        state = self.__dict__.copy()
+        state["_renderer"] = None  # a matplotlib figure: drawn again after unpickling
+        return state
 
     # --- reset and step ---------------------------------------------------------------------------------
     def reset(
@@ -357,6 +366,8 @@ class PhaseDragEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         self._free = self._draw_free()
         err = slot_errors_deg(self._out[:, F_PHASE], self.offsets_deg[self._slot_of])
         self._err_prev = err
+        self._errors = [err]
+        self._renderer = None
         self._has_reset = True
         obs = self._observe()
         return obs, self._info(err, self._drift_deg_per_day(), np.zeros(n), np.zeros(n), (0.0, 0.0, 0.0), False)
@@ -379,6 +390,8 @@ class PhaseDragEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         progress = np.abs(self._err_prev) - np.abs(err)
         loss_day = self._sma_prev - sma
         self._err_prev, self._sma_prev = err, sma
+        if self.render_mode is not None:
+            self._errors.append(err)
         drift = self._drift_deg_per_day()
         phased = self._phased(err, drift)
         low = bool(np.any(self._out[:, F_STEPS] < c.substeps_per_day))
@@ -391,6 +404,18 @@ class PhaseDragEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         truncated = self._days >= self.max_episode_steps
         info = self._info(err, drift, progress, loss_day, terms, phased)
         return self._observe(), float(sum(terms)), phased or low, truncated and not (phased or low), info
+
+    def render(self) -> NDArray[np.uint8] | None:  # type: ignore[override]
+        """render_mode "rgb_array": a frame of the flock on its ring and the slot errors so far (else None)."""
+        if self.render_mode is None:
+            return None
+        if not self._has_reset:
+            raise gym.error.ResetNeeded("Call reset() before render().")
+        if self._renderer is None:
+            from orbit_gym.render_flock import FlockRenderer  # matplotlib is imported only here
+
+            self._renderer = FlockRenderer(self.offsets_deg[self._slot_of], self.config.episode_days)
+        return self._renderer.draw(np.array(self._errors))
 
     @property
     def slots(self) -> NDArray[np.int64]:
@@ -418,7 +443,9 @@ class PhaseDragEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
                 self._parallel,
                 self._out,
             )
-        return self._out[:, F_SMA].copy()
+        # a satellite that ended its day below the floor has given up the orbit down to the floor; where its last
+        # step ended beneath that (inside the Earth, at absurd drag) says nothing more
+        return np.maximum(self._out[:, F_SMA], R_EARTH + self._floor)
 
     def _draw_free(self) -> NDArray[np.float64]:
         """The coming day's share free of pre-emption, per satellite (scheduled: known before the decision)."""
@@ -441,7 +468,7 @@ class PhaseDragEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
     def _observe(self) -> NDArray[np.float32]:
         """The day's orbit determination: truth plus along-track and semi-major-axis errors."""
         c, rng, n = self.config, self.np_random, self.n_satellites
-        a = np.maximum(self._out[:, F_SMA], R_EARTH)  # a satellite that fell through the floor stays bound
+        a = np.maximum(self._out[:, F_SMA], R_EARTH + self._floor)  # as `_advance`: no orbit below the floor
         nav_sma = a + c.nav_sma_m * rng.standard_normal(n)
         nav_u = self._out[:, F_PHASE] + c.nav_along_track_m / a * rng.standard_normal(n)
         mean_motion = np.sqrt(MU_EARTH / a**3)

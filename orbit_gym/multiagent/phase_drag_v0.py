@@ -36,7 +36,7 @@ def parallel_env(**kwargs: Any) -> PhaseDragParallelEnv:
 class PhaseDragParallelEnv(ParallelEnv[str, NDArray[np.float32], NDArray[np.float32]]):
     """One agent per satellite of `PhaseDragEnv` (see the module docstring)."""
 
-    metadata = {"name": "phase_drag_v0", "render_modes": [], "is_parallelizable": True}  # noqa: RUF012
+    metadata = {"name": "phase_drag_v0", "render_modes": ["rgb_array"], "is_parallelizable": True}  # noqa: RUF012
 
     def __init__(self, reward: str = "shared", render_mode: str | None = None, **kwargs: Any) -> None:
         if reward not in REWARDS:
@@ -115,13 +115,16 @@ class PhaseDragParallelEnv(ParallelEnv[str, NDArray[np.float32], NDArray[np.floa
             self.agents = []
         return out
 
-    def _local(self, obs: NDArray[np.float32]) -> dict[str, NDArray[np.float32]]:
+    def local_observations(self, obs: NDArray[np.float32]) -> NDArray[np.float32]:
+        """Every agent's local observation (N, 13), in satellite order, from the centralised one (4N + 1,)."""
         f = obs[:-1].reshape(-1, N_FEATURES)
-        out = {}
-        for agent, k in self._index.items():
-            prev, nxt = self._neighbours[k]
-            out[agent] = np.concatenate([f[k], f[prev], f[nxt], obs[-1:]])
-        return out
+        n = f.shape[0]
+        time = np.broadcast_to(obs[-1:], (n, 1))
+        return np.concatenate([f, f[self._neighbours[:, 0]], f[self._neighbours[:, 1]], time], axis=1)
+
+    def _local(self, obs: NDArray[np.float32]) -> dict[str, NDArray[np.float32]]:
+        rows = self.local_observations(obs)
+        return {agent: rows[k] for agent, k in self._index.items()}
 
     def _infos(self, info: dict[str, Any]) -> dict[str, dict[str, Any]]:
         shared = {k: v for k, v in info.items() if not isinstance(v, np.ndarray)}
@@ -133,6 +136,10 @@ class PhaseDragParallelEnv(ParallelEnv[str, NDArray[np.float32], NDArray[np.floa
     def state(self) -> NDArray[np.float32]:
         """The centralised observation (PhaseDrag-v0's), for centralised critics."""
         return self.env.last_observation.copy()
+
+    def render(self) -> NDArray[np.uint8] | None:
+        """The centralised env's frame (render_mode "rgb_array"): the flock on its ring, its slot errors."""
+        return self.env.render()
 
     def close(self) -> None:
         self.env.close()

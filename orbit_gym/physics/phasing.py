@@ -125,6 +125,9 @@ def sun_synchronous_inclination(a: Any, *, mu: float = MU_EARTH, j2: float = J2_
 
 # --- the fleet kernel ---------------------------------------------------------------------------------------
 N_FIT = 7
+ENERGY_GAIN_LIMIT_M = 1e3
+"""A step that raises the zonal energy semi-major axis by more than this [m] blew up: drag only takes energy
+and J2 conserves it, so a real step changes it by DOP853's error (~1e-3 m a 432 s step) and drag's loss."""
 """Regressors of the mean-phase fit: 1, tau, tau^2 (the mean phase), cos u, sin u, cos 2u, sin 2u (the
 short-period terms once and twice an orbit)."""
 
@@ -181,16 +184,22 @@ def _advance_one(
     acc = 0.0  # u unwrapped, from u0
     taken = 0
     last = np.empty(6)
+    a_prev = zonal_energy_sma(y, params)
     for k in range(n_steps + 1):
         if k > 0:
             for j in range(6):
                 last[j] = y[j]
-            if integrate(y, 1, h, DOP853, fm, table, rho_scale, 0.0, 0.0, 0.0, False, floor, t + (k - 1) * h, eph) < 1:
-                a_end = zonal_energy_sma(y, params)
-                if not (np.all(np.isfinite(y)) and math.isfinite(a_end) and a_end > 0.0):
-                    for j in range(6):  # a step that blew up (absurd drag) keeps the state it started from
-                        y[j] = last[j]
+            done = integrate(y, 1, h, DOP853, fm, table, rho_scale, 0.0, 0.0, 0.0, False, floor, t + (k - 1) * h, eph)
+            a_end = zonal_energy_sma(y, params)
+            # a step that blew up (absurd drag: the orbit plunged through the Earth and was flung out, unbound or
+            # non-finite, or gained energy) keeps the state it started from and stops there, as at the floor
+            if not (np.all(np.isfinite(y)) and math.isfinite(a_end) and 0.0 < a_end <= a_prev + ENERGY_GAIN_LIMIT_M):
+                for j in range(6):
+                    y[j] = last[j]
                 break
+            if done < 1:  # ended below the floor: it stops there
+                break
+            a_prev = a_end
             taken = k
             u = latitude_argument(y[0], y[1], y[2], y[3], y[4], y[5])
             d = u - u_prev
@@ -245,7 +254,8 @@ def advance_fleet(
     eccentricity), as a day's orbit determination separates mean from osculating elements. On one orbit
     time-shifted, the fitted phases agree to 1e-4 deg and the rates to 1e-3 deg/day (a quadratic alone:
     6e-3 deg and 0.06 deg/day). A satellite that ends a step below the altitude `floor` [m] stops there
-    (F_STEPS < n_steps; a step that ends non-finite or unbound is undone). Rows are independent: results depend neither
+    (F_STEPS < n_steps; a step that ends non-finite, unbound or with more energy than it started with, beyond
+    ENERGY_GAIN_LIMIT_M, is undone and stops the row the same way). Rows are independent: results depend neither
     on N nor on `parallel` (callers decide with `orbit_gym._threading.run_parallel` and hold its lock).
     """
     fm = unpack(params, eph_t0, eph_dt)

@@ -7,9 +7,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from orbit_gym import ENV_IDS
+from orbit_gym import ENV_IDS, FLOCK_IDS
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "agents"))
+import flock
 from evaluate import load_policy, run_episodes
 from runs import ENTRANTS, NOT_SHIPPED
 
@@ -20,13 +21,14 @@ PRETRAINED = ROOT / "agents" / "pretrained"
 PUBLISHED = PRETRAINED / "benchmark" / "results.json"
 RUNS = sorted(PRETRAINED.glob("*/*/seed*"))
 EPISODES = 10  # the first ten of the published held-out episodes
+FLOCKS = 2  # the first two of the published held-out flocks (~8 s each)
 
 
 def test_every_task_and_entrant_ships_three_training_seeds_that_say_what_they_use() -> None:
     import yaml
     from train_pretrained import has_entry
 
-    for env_id in ENV_IDS:
+    for env_id in ENV_IDS + FLOCK_IDS:
         for entrant in ENTRANTS:
             if (env_id, entrant) in NOT_SHIPPED:
                 assert not (PRETRAINED / env_id / entrant).exists(), f"{env_id} {entrant}: in runs.NOT_SHIPPED"
@@ -76,6 +78,13 @@ def test_a_shipped_policy_flies_its_published_episodes(run: Path) -> None:
     published = json.loads(PUBLISHED.read_text())
     row = published["tasks"][env_id]["policies"][algo]
     k = row["runs"].index(f"{algo}-{run.name}")
+    if env_id in FLOCK_IDS:
+        import yaml
+
+        policy = flock.load(run, yaml.safe_load((run / "config.yml").read_text()), [])
+        returns = flock.run_episodes(policy, FLOCKS, published["seed"], {})["return"]
+        assert np.allclose(returns, row["returns"][k][:FLOCKS], rtol=0.02, atol=2.0), (returns, row["returns"][k])
+        return
     policy = load_policy(str(run), EPISODES, None, [])
     returns = run_episodes(policy, EPISODES, published["seed"], {}, env_id)["episodes"]["return"]
     expected = np.array(row["returns"][k][:EPISODES])

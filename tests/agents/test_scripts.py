@@ -2,6 +2,7 @@
 
 import json
 import re
+import shutil
 import signal
 import subprocess
 import sys
@@ -534,3 +535,78 @@ def test_bad_demonstrations_exit_2_and_write_nothing(tmp_path: Path, change: dic
                  str(_bc_hyperparams(tmp_path, **change)), "--out", str(out)])  # fmt: skip
     assert done.returncode == 2 and message in done.stderr, done.stderr
     assert not out.exists()
+
+
+FLOCK = '{"n_satellites": 4, "episode_days": 6}'
+
+
+@pytest.fixture(scope="module")
+def flock_runs(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A pretrained-style folder of the flock: a tiny centralised `ppo` and a tiny `shared_ppo` run."""
+    pytest.importorskip("pettingzoo")
+    root = tmp_path_factory.mktemp("pretrained")
+    for entrant, hyperparams in (("ppo", "ppo.yml"), ("shared_ppo", "shared_ppo.yml")):
+        out = root / "PhaseDrag-v0" / entrant / "seed0"
+        done = _run([*TRAIN, "--algo", "ppo", "--hyperparams", str(ROOT / "agents" / "hyperparams" / hyperparams),
+                     "--env", "PhaseDrag-v0", "--env-kwargs", FLOCK, "--total-timesteps", "48", "--out", str(out),
+                     "--eval-freq", "24", "--eval-episodes", "1", "--no-progress-bar"])  # fmt: skip
+        assert done.returncode == 0, (entrant, done.stderr)
+        assert "phased" in done.stdout and "altitude lost" in done.stdout, done.stdout
+        assert (out / "model.zip").is_file() and (out / "vecnormalize.pkl").is_file()
+    return root
+
+
+@pytest.mark.slow
+def test_flock_entrants_train_record_their_setting_and_evaluate_side_by_side_with_the_laws(
+    flock_runs: Path, tmp_path: Path
+) -> None:
+    import yaml
+
+    shared = yaml.safe_load((flock_runs / "PhaseDrag-v0" / "shared_ppo" / "seed0" / "config.yml").read_text())
+    central = yaml.safe_load((flock_runs / "PhaseDrag-v0" / "ppo" / "seed0" / "config.yml").read_text())
+    assert shared["multiagent"] == {"reward": "individual"} and "multiagent" not in central
+    assert shared["uses"] == central["uses"] == [] and shared["env_kwargs"]["n_satellites"] == 4
+    # rollouts of whole agents' steps: n_steps x copies x satellites
+    assert shared["hyperparams"]["n_timesteps"] % (730 * 4) == 0
+    out = tmp_path / "eval"
+    runs = [str(flock_runs / "PhaseDrag-v0" / e / "seed0") for e in ("ppo", "shared_ppo")]
+    done = _run([*EVALUATE, "--policy", "phase_pd", *[a for r in runs for a in ("--policy", r)], "--episodes", "2",
+                 "--env-kwargs", FLOCK, "--out", str(out)])  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    report = json.loads((out / "metrics.json").read_text())
+    assert set(report["policies"]) == {"phase_pd", "ppo-seed0", "shared_ppo-seed0"}
+    assert report["policies"]["shared_ppo-seed0"]["shared"] and report["best_classical"] == "phase_pd"
+    assert "| shared_ppo-seed0 | shared policy | 1 |" in (out / "metrics.md").read_text()
+    wrong = _run([*EVALUATE, "--policy", "deadband", "--env", "PhaseDrag-v0", "--out", str(tmp_path / "w")])
+    assert wrong.returncode == 2 and "--policy deadband: reads the observation of" in wrong.stderr
+
+
+@pytest.mark.slow
+def test_benchmark_adds_the_flock_to_published_results_with_update(
+    tiny_runs: Path, flock_runs: Path, tmp_path: Path
+) -> None:
+    """--update replaces only the tasks evaluated now; the flock's rows carry the paired days to phase."""
+    out, pretrained = tmp_path / "bench", tmp_path / "pretrained"
+    shutil.copytree(tiny_runs / "SlotKeep-v0" / "ppo", pretrained / "SlotKeep-v0" / "ppo")
+    done = _run([*BENCHMARK, "--quick", "--env", "SlotKeep-v0", "--pretrained", str(pretrained), "--out", str(out)])
+    assert done.returncode == 0, done.stderr
+    before = json.loads((out / "results.json").read_text())
+    shutil.copytree(flock_runs / "PhaseDrag-v0", pretrained / "PhaseDrag-v0")
+    done = _run([*BENCHMARK, "--quick", "--env", "PhaseDrag-v0", "--pretrained", str(pretrained), "--update",
+                 "--out", str(out)])  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    after = json.loads((out / "results.json").read_text())
+    assert after["tasks"]["SlotKeep-v0"] == before["tasks"]["SlotKeep-v0"]
+    task = after["tasks"]["PhaseDrag-v0"]
+    assert set(task["policies"]) == {"phase_pd", "phase_lp_mpc", "ppo", "shared_ppo"}
+    for name, row in task["policies"].items():
+        low, high = row["return_iqm_ci95"]
+        assert low <= row["return_iqm"] <= high and row["episodes"] == 2, name
+        if name != task["best_classical"]:
+            days = row["paired_vs_best_classical"]["days"]
+            assert days["low"] <= days["mean"] <= days["high"], name
+    text = (out / "results.md").read_text()
+    assert "### SlotKeep-v0" in text and "### PhaseDrag-v0" in text and "### Headline" in text
+    assert all((out / f).is_file() for f in after["files"])
+    missing = _run([*BENCHMARK, "--quick", "--env", "PhaseDrag-v0", "--update", "--out", str(tmp_path / "none")])
+    assert missing.returncode == 2 and "--update:" in missing.stderr

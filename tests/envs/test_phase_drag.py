@@ -248,3 +248,86 @@ def test_make_vec_syncs_copies_and_sb3_ppo_learns_on_it() -> None:
     model.learn(128)
     action, _ = model.predict(obs[0], deterministic=True)
     assert action.shape == (3,)
+
+
+def test_shared_policy_vec_env_is_the_parallel_env_agent_by_agent_and_resets_whole_flocks() -> None:
+    """Sub-env e * N + k is agent k of copy e: its observation, reward and info, step for step; a flock whose
+    episode ends is reset at once with its last observation in `terminal_observation`; seeds as SB3's."""
+    pytest.importorskip("stable_baselines3")
+    pytest.importorskip("pettingzoo")
+    from orbit_gym.multiagent import phase_drag_v0
+    from orbit_gym.sb3 import SharedPolicyVecEnv
+
+    kwargs = {"n_satellites": 3, "episode_days": 3, "reward": "individual"}
+    venv = SharedPolicyVecEnv(lambda: phase_drag_v0.parallel_env(**kwargs), 2)
+    copies = [phase_drag_v0.parallel_env(**kwargs) for _ in range(2)]
+    assert venv.num_envs == 6 and venv.observation_space.shape == (13,) and venv.action_space.shape == (1,)
+    venv.seed(7)
+    obs = venv.reset()
+    direct = [c.reset(seed=7 + 3 * e)[0] for e, c in enumerate(copies)]
+    assert np.array_equal(obs, np.stack([d[f"sat_{k}"] for d in direct for k in range(3)]))
+    rng = np.random.default_rng(1)
+    for t in range(4):
+        a = rng.uniform(-1, 1, (6, 1)).astype(np.float32)
+        obs, rewards, dones, infos = venv.step(a)
+        for e, c in enumerate(copies):
+            o, r, _, _, info = c.step({f"sat_{k}": a[3 * e + k] for k in range(3)})
+            for k in range(3):
+                i = 3 * e + k
+                assert rewards[i] == np.float32(r[f"sat_{k}"]) and dones[i] == (t == 2)
+                assert infos[i]["phase_error_deg"] == info[f"sat_{k}"]["phase_error_deg"]
+                if t == 2:  # the horizon: truncated, the flock reset (unseeded) in the same step
+                    assert np.array_equal(infos[i]["terminal_observation"], o[f"sat_{k}"])
+                    assert infos[i]["TimeLimit.truncated"]
+                else:
+                    assert np.array_equal(obs[i], o[f"sat_{k}"])
+            if t == 2:
+                c.reset()
+    assert venv.get_attr("reward_mode") == ["individual"] * 6
+    with pytest.raises(ValueError, match="n_envs: must be at least 1"):
+        SharedPolicyVecEnv(lambda: phase_drag_v0.parallel_env(**kwargs), 0)
+
+
+def test_ppo_learns_with_one_policy_shared_by_the_flock() -> None:
+    ppo = pytest.importorskip("stable_baselines3").PPO
+    pytest.importorskip("pettingzoo")
+    from orbit_gym.multiagent import phase_drag_v0
+    from orbit_gym.sb3 import SharedPolicyVecEnv
+
+    venv = SharedPolicyVecEnv(lambda: phase_drag_v0.parallel_env(n_satellites=4, episode_days=5), 1)
+    model = ppo("MlpPolicy", venv, n_steps=16, batch_size=32, n_epochs=1, seed=0, device="cpu")
+    model.learn(128)
+    assert model.num_timesteps == 128
+    action, _ = model.predict(venv.reset(), deterministic=True)
+    assert action.shape == (4, 1) and np.all(np.abs(action) <= 1.0)
+
+
+def test_rgb_array_frames_draw_the_flock_and_its_errors_so_far() -> None:
+    pytest.importorskip("matplotlib")
+    env = gym.make("PhaseDrag-v0", n_satellites=4, render_mode="rgb_array", **SHORT)
+    with pytest.raises(gym.error.ResetNeeded):
+        env.unwrapped.render()
+    env.reset(seed=3)
+    first = env.render()
+    assert first.shape == (288, 640, 3) and first.dtype == np.uint8
+    for _ in range(3):
+        env.step(np.ones(4, dtype=np.float32))
+    later = env.render()
+    assert later.shape == first.shape and not np.array_equal(later, first)
+    assert np.array_equal(pickle.loads(pickle.dumps(env.unwrapped)).render(), later)  # no figure in the pickle
+    assert gym.make("PhaseDrag-v0", **SHORT).unwrapped.render() is None
+    with pytest.raises(ValueError, match="render_mode: must be None or 'rgb_array'"):
+        PhaseDragEnv(render_mode="ansi")
+
+
+def test_a_flock_driven_into_the_air_ends_with_bounded_rewards() -> None:
+    """Full drag on a 1 m^2, 5 kg CubeSat from 320 km at solar maximum: it re-enters on the first day. The
+    episode terminates and the day's altitude loss counts the orbit down to the floor, not the blown-up state
+    beneath it (which once gave a reward of -2,229 and went on flying)."""
+    env = gym.make("PhaseDrag-v0", n_satellites=3, altitude_km=320, area_high_m2=1.0,
+                   start_date_range=("2001-11-01", "2001-12-31"))  # fmt: skip
+    env.reset(seed=0)
+    obs, reward, terminated, truncated, info = env.step(np.ones(3, dtype=np.float32))
+    assert terminated and not truncated and np.all(np.isfinite(obs))
+    assert np.all(info["altitude_loss_day_m"] <= 120e3 + 1.0)  # 320 km down to the 200 km floor at most
+    assert -120.0 <= reward < 0.0

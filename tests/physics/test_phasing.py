@@ -168,3 +168,24 @@ def _fly_one(fm: ForceModel, y: np.ndarray, seconds: float) -> None:
         0.0,
         1.0,
     )
+
+
+def test_a_step_that_blows_up_under_absurd_drag_is_undone_and_stops_its_row_alone() -> None:
+    """Drag only takes energy and J2 conserves it: at a density multiplier of 10^4 the low orbit's fixed
+    432 s steps plunge through the Earth and fling the state out (unbound, or with more energy than it had).
+    Such a step is undone and stops the row (F_STEPS < n), its energy never above the start; the other row
+    flies its day as alone."""
+    fm = ForceModel(atmosphere=NRLMSISTable(), ballistic_coefficient=0.044, epoch="2001-11-01")
+    states = _states([0.0, 1.0], a=R_EARTH + 250e3)
+    a0 = energy_sma_many(states, fm.params)
+    eph, e0, edt = fm.ephemeris(0.0, DAY_S)
+    out = np.zeros((2, N_FLEET_OUT))
+    floor = 100e3
+    advance_fleet(states, 200, 432.0, fm.params, fm.table, np.array([1e4, 1.0]), floor, 0.0, eph, e0, edt, False, out)
+    assert out[0, F_STEPS] < 200 and out[1, F_STEPS] == 200
+    assert np.all(np.isfinite(states)) and np.all(np.isfinite(out))
+    assert 0.0 < out[0, F_SMA] <= a0[0] and energy_sma_many(states, fm.params)[0] <= a0[0]
+    alone = _states([1.0], a=R_EARTH + 250e3)
+    o1 = np.zeros((1, N_FLEET_OUT))
+    advance_fleet(alone, 200, 432.0, fm.params, fm.table, np.array([1.0]), floor, 0.0, eph, e0, edt, False, o1)
+    assert np.array_equal(o1[0], out[1])
