@@ -72,8 +72,11 @@ def test_the_readme_publishes_the_benchmark_table() -> None:
 @pytest.mark.slow
 @pytest.mark.parametrize("run", RUNS, ids=[f"{r.parts[-3]}-{r.parts[-2]}-{r.name}" for r in RUNS])
 def test_a_shipped_policy_flies_its_published_episodes(run: Path) -> None:
-    """The same returns as the published benchmark, episode by episode (bit for bit on one machine; torch's
-    arithmetic differs across CPUs, hence the tolerance)."""
+    """The returns of the published benchmark, episode by episode: bit for bit on the machine that published
+    them, within 2 % elsewhere. Across CPUs torch's last bits differ, and a closed loop with discrete
+    decisions can turn that into another episode. A residual on a planner did so on an AMD EPYC host in 1 of
+    10 episodes (SlotKeep-v0 and -v1 `residual_ppo`; the commit that published them fails there alike). So
+    at least 8 of the 10 must match, and their mean must be within 3 %."""
     env_id, algo = run.parts[-3], run.parts[-2]
     published = json.loads(PUBLISHED.read_text())
     row = published["tasks"][env_id]["policies"][algo]
@@ -88,4 +91,6 @@ def test_a_shipped_policy_flies_its_published_episodes(run: Path) -> None:
     policy = load_policy(str(run), EPISODES, None, [])
     returns = run_episodes(policy, EPISODES, published["seed"], {}, env_id)["episodes"]["return"]
     expected = np.array(row["returns"][k][:EPISODES])
-    assert np.allclose(returns, expected, rtol=0.02, atol=2.0), (returns, expected)
+    match = np.isclose(returns, expected, rtol=0.02, atol=2.0)
+    assert match.sum() >= EPISODES - 2, (returns, expected)
+    assert abs(np.mean(returns) - expected.mean()) <= 0.03 * abs(expected.mean()) + 2.0, (returns, expected)
