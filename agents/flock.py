@@ -52,14 +52,44 @@ def check_multiagent(spec: Any) -> dict[str, Any] | None:
     return dict(spec)
 
 
-def vec_env(env_kwargs: dict[str, Any], multiagent: dict[str, Any] | None, n_envs: int, seed: int) -> Any:
-    """SB3's VecEnv of `n_envs` flocks, VecMonitor'ed: centralised (DummyVecEnv of PhaseDrag-v0) or, with
-    `multiagent`, every satellite of them an agent of one shared policy."""
+def check_wrappers(specs: Any, env_kwargs: dict[str, Any]) -> list[dict[str, Any]]:
+    """The entry's `wrappers` list (orbit_gym.wrappers) for the centralised flock, checked by building it once
+    over the flock's observation space (UserError naming the bad entry)."""
+    from gymnasium import spaces
+
+    from orbit_gym.envs.phase_drag import N_FEATURES
+    from orbit_gym.wrappers import augmenter
+
+    if not isinstance(specs, list):
+        raise UserError(f"--hyperparams: wrappers must be a list of {{name: ..., ...}} entries (got {specs!r})")
+    if not specs:
+        return []
+    n = int(env_kwargs.get("n_satellites", 12))
+    space = spaces.Box(-10.0, 10.0, (N_FEATURES * n + 1,), np.float32)
+    try:
+        augmenter(specs, space, "PhaseDrag-v0")
+    except ValueError as exc:
+        raise UserError(f"--hyperparams: {exc}") from None
+    return [dict(w) for w in specs]
+
+
+def vec_env(
+    env_kwargs: dict[str, Any],
+    multiagent: dict[str, Any] | None,
+    n_envs: int,
+    seed: int,
+    wrappers: list[dict[str, Any]] | None = None,
+) -> Any:
+    """SB3's VecEnv of `n_envs` flocks, VecMonitor'ed: centralised (DummyVecEnv of PhaseDrag-v0, behind
+    `wrappers`) or, with `multiagent`, every satellite of them an agent of one shared policy."""
     import gymnasium as gym
     from stable_baselines3.common.vec_env import DummyVecEnv, VecMonitor
 
+    from orbit_gym.wrappers import wrap
+
     if multiagent is None:
-        venv: Any = DummyVecEnv([lambda: gym.make("PhaseDrag-v0", **env_kwargs) for _ in range(n_envs)])
+        specs = list(wrappers or [])
+        venv: Any = DummyVecEnv([lambda: wrap(gym.make("PhaseDrag-v0", **env_kwargs), specs) for _ in range(n_envs)])
     else:
         from orbit_gym.multiagent import phase_drag_v0
         from orbit_gym.sb3 import SharedPolicyVecEnv
@@ -85,23 +115,34 @@ class FlockPolicy:
     env_kwargs: dict[str, Any] | None = None  # None: a law (flies the benchmark's env)
     uses: list[str] | None = None
     state: Any = None
+    wrappers: list[dict[str, Any]] | None = None  # the centralised policy's orbit_gym.wrappers
+    _aug: Any = None
 
     @property
     def trained(self) -> bool:
         return self.env_kwargs is not None
 
-    def begin(self) -> None:
+    def begin(self, space: Any = None) -> None:
+        """A new episode of the centralised env whose observation space is `space` (its wrappers' input)."""
         self.state = None
         self._start = np.ones(1, dtype=bool)
+        if self.wrappers and self._aug is None:
+            from orbit_gym.wrappers import augmenter
+
+            self._aug = augmenter(self.wrappers, space, "PhaseDrag-v0")
 
     def act(self, obs: np.ndarray, local: Any) -> np.ndarray:
         """The flock's actions (N,) from the centralised observation `obs` (4N + 1,); `local` gives the
         agents' observations (N, 13) for a shared policy."""
         x = np.asarray(local() if self.multiagent is not None else obs[None, :], dtype=np.float32)
+        if self._aug is not None:
+            x = self._aug.step(x, self._start)
         if self.normalizer is not None:
             x = self.normalizer.normalize_obs(x)
         action, self.state = self.predictor.predict(x, state=self.state, episode_start=self._start, deterministic=True)
         self._start = np.zeros(len(x), dtype=bool)
+        if self._aug is not None:
+            action = self._aug.action(np.asarray(action, dtype=np.float32))
         return np.asarray(action, dtype=np.float32).reshape(-1)
 
 
@@ -114,14 +155,16 @@ def load(run: Path, config: dict[str, Any], notes: list[str]) -> FlockPolicy:
     env_kwargs = dict(config.get("env_kwargs") or {})
     try:
         model = algo_class(str(config.get("algo", "ppo"))).load(str(run / MODEL), device="cpu")
-        normalizer = VecNormalize.load(str(run / STATS), vec_env(env_kwargs, multiagent, 1, 0))
+        wrappers = list(config.get("wrappers") or [])
+        normalizer = VecNormalize.load(str(run / STATS), vec_env(env_kwargs, multiagent, 1, 0, wrappers))
     except Exception as exc:  # a damaged or foreign file: all mean the same to the user
         raise UserError(f"--policy {run}: cannot load its model or statistics: {exc}") from None
     normalizer.training = False
     normalizer.norm_reward = False
     entrant = run.parent.name
     name = f"{entrant if entrant in ENTRANTS else config.get('algo', 'ppo')}-{run.name}"
-    return FlockPolicy(name, model, normalizer, multiagent, env_kwargs, list(config.get("uses") or []))
+    uses = list(config.get("uses") or [])
+    return FlockPolicy(name, model, normalizer, multiagent, env_kwargs, uses, wrappers=wrappers)
 
 
 def run_episodes(policy: FlockPolicy, episodes: int, seed: int, env_kwargs: dict[str, Any]) -> dict[str, Any]:
@@ -139,7 +182,7 @@ def run_episodes(policy: FlockPolicy, episodes: int, seed: int, env_kwargs: dict
         started = time.perf_counter()
         par.reset(seed=seed + k)
         obs = env.last_observation.copy()
-        policy.begin()
+        policy.begin(env.observation_space)
         total, info = 0.0, {}
         done = False
         while not done:
@@ -270,4 +313,14 @@ def policies_for(pretrained: Path, notes: list[str]) -> dict[str, list[FlockPoli
     return found
 
 
-__all__ = ["FLOCK_EPISODES", "FlockPolicy", "evaluate", "is_flock", "load", "markdown", "run_episodes", "vec_env"]
+__all__ = [
+    "FLOCK_EPISODES",
+    "FlockPolicy",
+    "check_wrappers",
+    "evaluate",
+    "is_flock",
+    "load",
+    "markdown",
+    "run_episodes",
+    "vec_env",
+]

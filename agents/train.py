@@ -11,8 +11,9 @@ clip range) and can be overridden on the command line. An entry's `wrappers`
 put the policy behind orbit_gym.wrappers; its `demonstrations` start PPO from
 a behaviour clone of a classical law (agents/demonstrations.py). On the flock
 (PhaseDrag-v0, PPO only) an entry's `multiagent` key trains one policy shared
-by every satellite on the PettingZoo env (agents/flock.py). The
-run folder holds what reproduces and reloads the run (agents/runs.py):
+by every satellite on the PettingZoo env (agents/flock.py); its `wrappers`
+act on the centralised env (a residual on phase_pd). The run folder holds
+what reproduces and reloads the run (agents/runs.py):
 config.yml (algorithm, task, seed, env kwargs, hyperparameters, run
 settings), model.zip + vecnormalize.pkl, best_model.zip +
 best_vecnormalize.pkl, evaluations.npz and learning_curve.png,
@@ -218,22 +219,26 @@ def plan(args: Any) -> tuple[dict[str, Any], Path | None, Path | None, list[str]
 
 
 def flock_entry(config: dict[str, Any], hp: dict[str, Any], env_kwargs: dict[str, Any]) -> None:
-    """A new PhaseDrag-v0 run's config: PPO, no wrappers or demonstrations; centralised, or with the entry's
-    `multiagent` key one policy shared by every satellite (agents/flock.py)."""
+    """A new PhaseDrag-v0 run's config: PPO, no demonstrations; centralised (the entry's `wrappers` allowed,
+    e.g. a residual on `phase_pd`), or with the entry's `multiagent` key one policy shared by every satellite
+    (agents/flock.py)."""
     env_kwargs = {**hp.pop("env_kwargs", {}), **env_kwargs}  # the entry's training kwargs, the command line's over them
     flock.check_kwargs(env_kwargs)
     if config["algo"] != "ppo":
         raise UserError(f"--algo: PhaseDrag-v0's entrants are PPO (got {config['algo']})")
-    for key in ("wrappers", "env_wrapper", "demonstrations"):
+    for key in ("env_wrapper", "demonstrations"):
         if hp.get(key):
             raise UserError(f"--hyperparams: PhaseDrag-v0 takes no {key}")
         hp.pop(key, None)
     config["env_kwargs"] = env_kwargs
-    config["wrappers"] = []
     multiagent = flock.check_multiagent(hp.pop("multiagent", None))
+    wrappers = hp.pop("wrappers", None) or []
+    if multiagent is not None and wrappers:
+        raise UserError("--hyperparams: PhaseDrag-v0's wrappers act on the centralised env, not with multiagent")
+    config["wrappers"] = flock.check_wrappers(wrappers, env_kwargs)
     if multiagent is not None:
         config["multiagent"] = multiagent
-    config["uses"] = []
+    config["uses"] = policy_uses("ppo", config["wrappers"])
     config["hyperparams"] = hp
     config["run"] = {}
 
@@ -347,8 +352,8 @@ def main(argv: list[str] | None = None) -> int:
     eval_episodes = run["eval_episodes"]
     if flock.is_flock(env_id):
         multiagent = config.get("multiagent")
-        train_env = flock.vec_env(env_kwargs, multiagent, n_envs, seed)
-        eval_env = flock.vec_env(env_kwargs, multiagent, 1, seed + 10_000)
+        train_env = flock.vec_env(env_kwargs, multiagent, n_envs, seed, wrappers)
+        eval_env = flock.vec_env(env_kwargs, multiagent, 1, seed + 10_000, wrappers)
         eval_episodes *= flock.agents_per_flock(env_kwargs, multiagent)  # SB3 counts each agent's episode
     else:
         train_env = make_sb3_vec_env(env_id, n_envs, seed=seed, wrappers=wrappers, **env_kwargs)

@@ -6,6 +6,7 @@
     env = History(gym.make("OrbitKeepRealistic-v0"), k=4)            # the last 4 observations
     env = KalmanEstimate(gym.make("OrbitKeepRealistic-v0"))          # + the filter's estimate and its sigma
     env = Residual(gym.make("SlotKeep-v0"), law="slot_mpc")          # slot_mpc + a bounded correction
+    env = Residual(gym.make("PhaseDrag-v0"), law="phase_pd")         # the flock: phase_pd + N corrections
     env = wrap(gym.make("SlotKeep-v0"), [{"name": "residual", "law": "slot_mpc"}])  # the same, from a config
 
 Each wrapper is a thin Gymnasium shell over an `Augmenter`: a batched, stateful map from the task's
@@ -31,8 +32,10 @@ from gymnasium import spaces
 from gymnasium.vector import AutoresetMode, VectorEnv, VectorWrapper
 from numpy.typing import NDArray
 
+from orbit_gym._registration import FLOCK_IDS
 from orbit_gym.controllers import CONTROLLERS, MPC, SlotMPC
 from orbit_gym.controllers.estimation import FILTER_COLUMNS, filter_start, filter_update
+from orbit_gym.envs.phase_drag import N_FEATURES
 from orbit_gym.envs.tasks import band, slot
 
 Rows = NDArray[np.int64] | slice
@@ -166,13 +169,16 @@ class KalmanAugmenter(Augmenter):
 
 
 class ResidualAugmenter(Augmenter):
-    """A classical law's command plus the policy's bounded along-track correction: env along-track thrust =
-    law + `scale` x policy action (one entry in [-1, 1]); the law's radial and normal commands pass through.
+    """A classical law's command plus the policy's bounded correction. On the single-satellite tasks: env
+    along-track thrust = law + `scale` x policy action (one entry in [-1, 1]); the law's radial and normal
+    commands pass through. On the flock (PhaseDrag-v0): every satellite's duty action = law + `scale` x the
+    policy's entry for it (N entries), clipped to [-1, 1].
 
-    The policy sees the observation, the law's along-track command for this step and the planner's state (the
-    filter's e, r and sigma_e; for `mpc` / `slot_mpc` also the plan's mean thrust over the next `plan_entries`
-    steps). With a zero correction the wrapped env flies the law exactly, so the law is the floor the policy
-    starts from. The law runs on the observation alone, as it does on its own.
+    The policy sees the observation, the law's command for this step (along-track, or the N duty actions)
+    and the planner's state (the filter's e, r and sigma_e; for `mpc` / `slot_mpc` also the plan's mean
+    thrust over the next `plan_entries` steps). With a zero correction the wrapped env flies the law exactly,
+    so the law is the floor the policy starts from. The law runs on the observation alone, as it does on its
+    own (a stateful law, such as `phase_lp_mpc`, keeps its memory per episode here).
     """
 
     uses = "planner"
@@ -195,7 +201,10 @@ class ResidualAugmenter(Augmenter):
         self.law = CONTROLLERS[law]()
         self.scale, self.plan_entries = float(scale), int(plan_entries)
         self._planner = isinstance(self.law, MPC)
-        extra = 5 if self._planner else 1
+        # the flock: 4N + 1 observation entries, one duty action per satellite
+        self._flock = env_id in FLOCK_IDS
+        self._width = (observation_space.shape[0] - 1) // N_FEATURES if self._flock else 3
+        extra = self._width if self._flock else 5 if self._planner else 1
         low, high = observation_space.low, observation_space.high
         self._space = _box([*low, *([-10.0] * extra)], [*high, *([10.0] * extra)])
 
@@ -204,21 +213,25 @@ class ResidualAugmenter(Augmenter):
         return self._space
 
     def action_space(self, inner: spaces.Box) -> spaces.Box:
-        return spaces.Box(-1.0, 1.0, (1,), np.float32)
+        return spaces.Box(-1.0, 1.0, (self._width if self._flock else 1,), np.float32)
 
     def _allocate(self, n: int) -> None:
-        self._state: NDArray[np.float64] | None = None
-        self._base = np.zeros((n, 3), dtype=np.float32)
+        self._state: NDArray[Any] | None = None
+        self._base = np.zeros((n, self._width), dtype=np.float32)
 
     def _step(self, obs: NDArray[np.float32], starts: NDArray[np.bool_], rows: Rows) -> NDArray[np.float32]:
-        state = None if self._state is None else self._state[rows]
+        state: Any = None
+        if self._state is not None:
+            state = list(self._state[rows]) if self._state.dtype == object else self._state[rows]
         base, state = self.law.act(obs, state, starts)
         if state is not None:
-            if self._state is None:
-                self._state = np.array(state, dtype=np.float64)
+            if self._state is None:  # the first call covers every row
+                self._state = _rows_of(state)
             else:
-                self._state[rows] = state
+                self._state[rows] = _rows_of(state)
         self._base[rows] = base
+        if self._flock:
+            return np.concatenate([obs, np.asarray(base, dtype=np.float32)], axis=1)
         extra = [base[:, 1:2]]
         if self._planner:
             s = np.asarray(state)
@@ -227,10 +240,22 @@ class ResidualAugmenter(Augmenter):
         return np.concatenate([obs, *(np.asarray(x, dtype=np.float32) for x in extra)], axis=1)
 
     def action(self, actions: NDArray[np.float32], rows: Rows | None = None) -> NDArray[np.float32]:
-        a = np.asarray(actions, dtype=np.float32).reshape(-1, 1)
         out = self._base[slice(None) if rows is None else rows].copy()
+        if self._flock:
+            a = np.asarray(actions, dtype=np.float32).reshape(out.shape)
+            return np.clip(out + self.scale * np.clip(a, -1.0, 1.0), -1.0, 1.0)
+        a = np.asarray(actions, dtype=np.float32).reshape(-1, 1)
         out[:, 1] = np.clip(out[:, 1] + self.scale * np.clip(a[:, 0], -1.0, 1.0), -1.0, 1.0)
         return out
+
+
+def _rows_of(state: Any) -> NDArray[Any]:
+    """A law's per-episode state as an array of rows: numeric (the planners' filter and plan) or objects."""
+    if isinstance(state, list):
+        out = np.empty(len(state), dtype=object)
+        out[:] = state
+        return out
+    return np.array(state, dtype=np.float64)
 
 
 class AlongTrackAugmenter(Augmenter):
@@ -380,7 +405,8 @@ class KalmanEstimate(Augment):
 
 
 class Residual(Augment):
-    """`law`'s command plus `scale` x the policy's along-track correction (action Box(-1, 1, (1,)))."""
+    """`law`'s command plus `scale` x the policy's along-track correction (action Box(-1, 1, (1,))); on the
+    flock, plus a correction of every satellite's duty action (action Box(-1, 1, (N,)))."""
 
     def __init__(self, env: gym.Env[Any, Any], law: str = "mpc", scale: float = 0.3) -> None:
         gym.utils.RecordConstructorArgs.__init__(self, law=law, scale=scale)

@@ -77,3 +77,30 @@ SlotKeep-v1:
     net_arch:
       pi: [128, 128]
       vf: [128, 128]
+
+# The flock (centralised): phase_pd flies every satellite, and the policy adds a bounded correction to each
+# satellite's duty action (scale 0.5: up to a quarter of the day's high-drag share). The budget of ppo.yml's
+# PhaseDrag-v0 entry (36,500 flock decisions); its settings with a smaller exploration noise, since every
+# correction flies on top of a law that phases. Not tuned (no budget left for a search at this cost).
+PhaseDrag-v0:
+  wrappers:
+    - {name: residual, law: phase_pd, scale: 0.5}
+  n_envs: 2
+  n_timesteps: 36500
+  policy: MlpPolicy
+  normalize: true
+  n_steps: 365
+  batch_size: 365
+  n_epochs: 10
+  gamma: 0.995
+  gae_lambda: 0.95
+  learning_rate: 0.0003
+  clip_range: 0.2
+  ent_coef: 0.0
+  vf_coef: 0.5
+  max_grad_norm: 0.5
+  policy_kwargs:
+    log_std_init: -1.5
+    net_arch:
+      pi: [128, 128]
+      vf: [128, 128]

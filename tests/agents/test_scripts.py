@@ -542,10 +542,12 @@ FLOCK = '{"n_satellites": 4, "episode_days": 6}'
 
 @pytest.fixture(scope="module")
 def flock_runs(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """A pretrained-style folder of the flock: a tiny centralised `ppo` and a tiny `shared_ppo` run."""
+    """A pretrained-style folder of the flock: tiny centralised `ppo` and `residual_ppo` runs and a tiny
+    `shared_ppo` run."""
     pytest.importorskip("pettingzoo")
     root = tmp_path_factory.mktemp("pretrained")
-    for entrant, hyperparams in (("ppo", "ppo.yml"), ("shared_ppo", "shared_ppo.yml")):
+    for entrant in ("ppo", "residual_ppo", "shared_ppo"):
+        hyperparams = f"{entrant}.yml"
         out = root / "PhaseDrag-v0" / entrant / "seed0"
         done = _run([*TRAIN, "--algo", "ppo", "--hyperparams", str(ROOT / "agents" / "hyperparams" / hyperparams),
                      "--env", "PhaseDrag-v0", "--env-kwargs", FLOCK, "--total-timesteps", "48", "--out", str(out),
@@ -564,19 +566,22 @@ def test_flock_entrants_train_record_their_setting_and_evaluate_side_by_side_wit
 
     shared = yaml.safe_load((flock_runs / "PhaseDrag-v0" / "shared_ppo" / "seed0" / "config.yml").read_text())
     central = yaml.safe_load((flock_runs / "PhaseDrag-v0" / "ppo" / "seed0" / "config.yml").read_text())
+    residual = yaml.safe_load((flock_runs / "PhaseDrag-v0" / "residual_ppo" / "seed0" / "config.yml").read_text())
     assert shared["multiagent"] == {"reward": "individual"} and "multiagent" not in central
     assert shared["uses"] == central["uses"] == [] and shared["env_kwargs"]["n_satellites"] == 4
+    assert residual["uses"] == ["planner"] and residual["wrappers"][0]["law"] == "phase_pd"
     # rollouts of whole agents' steps: n_steps x copies x satellites
     assert shared["hyperparams"]["n_timesteps"] % (730 * 4) == 0
     out = tmp_path / "eval"
-    runs = [str(flock_runs / "PhaseDrag-v0" / e / "seed0") for e in ("ppo", "shared_ppo")]
+    runs = [str(flock_runs / "PhaseDrag-v0" / e / "seed0") for e in ("ppo", "residual_ppo", "shared_ppo")]
     done = _run([*EVALUATE, "--policy", "phase_pd", *[a for r in runs for a in ("--policy", r)], "--episodes", "2",
                  "--env-kwargs", FLOCK, "--out", str(out)])  # fmt: skip
     assert done.returncode == 0, done.stderr
     report = json.loads((out / "metrics.json").read_text())
-    assert set(report["policies"]) == {"phase_pd", "ppo-seed0", "shared_ppo-seed0"}
+    assert set(report["policies"]) == {"phase_pd", "ppo-seed0", "residual_ppo-seed0", "shared_ppo-seed0"}
     assert report["policies"]["shared_ppo-seed0"]["shared"] and report["best_classical"] == "phase_pd"
     assert "| shared_ppo-seed0 | shared policy | 1 |" in (out / "metrics.md").read_text()
+    assert "| residual_ppo-seed0 | planner | 1 |" in (out / "metrics.md").read_text()
     wrong = _run([*EVALUATE, "--policy", "deadband", "--env", "PhaseDrag-v0", "--out", str(tmp_path / "w")])
     assert wrong.returncode == 2 and "--policy deadband: reads the observation of" in wrong.stderr
 
@@ -598,7 +603,7 @@ def test_benchmark_adds_the_flock_to_published_results_with_update(
     after = json.loads((out / "results.json").read_text())
     assert after["tasks"]["SlotKeep-v0"] == before["tasks"]["SlotKeep-v0"]
     task = after["tasks"]["PhaseDrag-v0"]
-    assert set(task["policies"]) == {"phase_pd", "phase_lp_mpc", "ppo", "shared_ppo"}
+    assert set(task["policies"]) == {"phase_pd", "phase_lp_mpc", "ppo", "residual_ppo", "shared_ppo"}
     for name, row in task["policies"].items():
         low, high = row["return_iqm_ci95"]
         assert low <= row["return_iqm"] <= high and row["episodes"] == 2, name
@@ -610,3 +615,26 @@ def test_benchmark_adds_the_flock_to_published_results_with_update(
     assert all((out / f).is_file() for f in after["files"])
     missing = _run([*BENCHMARK, "--quick", "--env", "PhaseDrag-v0", "--update", "--out", str(tmp_path / "none")])
     assert missing.returncode == 2 and "--update:" in missing.stderr
+
+
+@pytest.mark.parametrize(
+    ("change", "message"),
+    [
+        ({"multiagent": {"reward": "individual"}}, "wrappers act on the centralised env, not with multiagent"),
+        ({"wrappers": [{"name": "residual", "law": "slot_mpc"}]}, "law: slot_mpc reads the observation of"),
+        ({"demonstrations": {"law": "phase_pd"}}, "PhaseDrag-v0 takes no demonstrations"),
+    ],
+    ids=["wrappers-and-multiagent", "wrong-law", "demonstrations"],
+)
+def test_bad_flock_hyperparams_exit_2_and_write_nothing(
+    tmp_path: Path, change: dict[str, object], message: str
+) -> None:
+    import yaml
+
+    entry = yaml.safe_load((ROOT / "agents" / "hyperparams" / "residual_ppo.yml").read_text())["PhaseDrag-v0"]
+    path = tmp_path / "flock.yml"
+    path.write_text(yaml.safe_dump({"PhaseDrag-v0": {**entry, **change}}))
+    out = tmp_path / "run"
+    done = _run([*TRAIN, "--env", "PhaseDrag-v0", "--hyperparams", str(path), "--out", str(out)])
+    assert done.returncode == 2 and message in done.stderr, done.stderr
+    assert len(done.stderr.strip().splitlines()) == 1 and not out.exists()

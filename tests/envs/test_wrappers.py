@@ -216,3 +216,50 @@ def test_rl_zoo_env_wrapper_names_the_same_wrappers() -> None:
     for bad in ("gymnasium.wrappers.FrameStack", {"orbit_gym.wrappers.History": 8}, [{}]):
         with pytest.raises(ValueError, match="env_wrapper: each entry must be one of"):
             specs_from_env_wrapper(bad)
+
+
+FLOCK = {"n_satellites": 4, "episode_days": 12}
+
+
+@pytest.mark.parametrize("law", ["phase_pd", "phase_lp_mpc"])
+def test_a_zero_residual_flies_the_flocks_law_exactly(law: str) -> None:
+    """On PhaseDrag-v0 the residual corrects every satellite's duty action; with a zero correction the env
+    flies the law (memoryless `phase_pd`, and `phase_lp_mpc`, whose episode memory the wrapper keeps), the
+    policy sees the law's N actions after the observation, and a replay of the observations alone gives the
+    same policy inputs (the wrapper reads nothing else)."""
+    pytest.importorskip("scipy")
+    from orbit_gym.controllers import CONTROLLERS
+
+    bare = gym.make("PhaseDrag-v0", **FLOCK)
+    wrapped = Residual(gym.make("PhaseDrag-v0", **FLOCK), law=law, scale=0.5)
+    assert wrapped.action_space == gym.spaces.Box(-1.0, 1.0, (4,), np.float32)
+    assert wrapped.observation_space.shape == (4 * 4 + 1 + 4,)
+    o1, _ = bare.reset(seed=5)
+    o2, _ = wrapped.reset(seed=5)
+    controller, state, start = CONTROLLERS[law](), None, np.ones(1, dtype=bool)
+    seen, done = [o1], False
+    while not done:
+        a, state = controller.predict(o1[None], state, start)
+        start[:] = False
+        assert np.array_equal(o2[:17], o1) and np.array_equal(o2[17:], a[0])
+        o1, r1, terminated, truncated, _ = bare.step(a[0])
+        o2, r2, *_ = wrapped.step(np.zeros(4, dtype=np.float32))
+        assert r1 == r2
+        seen.append(o1)
+        done = terminated or truncated
+    spec = [{"name": "residual", "law": law, "scale": 0.5}]
+    replay = augmenter(spec, bare.observation_space, "PhaseDrag-v0")  # type: ignore[arg-type]
+    inputs = [replay.step(o[None], np.array([t == 0]))[0] for t, o in enumerate(seen)]
+    assert np.array_equal(inputs[-1], o2)
+    # a correction adds scale x action to the law's duty action, clipped to [-1, 1]
+    corrected = replay.action(np.full((1, 4), 0.4, np.float32))[0]
+    assert np.allclose(corrected, np.clip(inputs[-1][17:] + 0.2, -1.0, 1.0))
+
+
+@pytest.mark.filterwarnings("ignore:.*different from the unwrapped version")  # it is wrapped: that is the test
+def test_the_flocks_residual_passes_gymnasiums_checker() -> None:
+    env = Residual(gym.make("PhaseDrag-v0", **FLOCK), law="phase_pd")
+    check_env(env, skip_render_check=True)
+    slot_space = vector_env_class("SlotKeep-v0")(1).single_observation_space
+    with pytest.raises(ValueError, match="law: phase_pd reads the observation of PhaseDrag-v0"):
+        augmenter([{"name": "residual", "law": "phase_pd"}], slot_space, "SlotKeep-v0")  # type: ignore[arg-type]
