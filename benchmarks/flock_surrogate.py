@@ -1,10 +1,11 @@
 """Where the flock's learning gap goes: PPO trained on cheap samples of a linearised flock, flown on PhaseDrag-v0.
 
-    .venv/bin/python benchmarks/flock_surrogate.py [--steps 4380000] [--episodes 20] [--seed 0] [--out DIR]
+    .venv/bin/python benchmarks/flock_surrogate.py [--entrant shared_ppo] [--flocks 1000] [--episodes 20] [--out DIR]
 
 The shipped flock entrants (`ppo`, `shared_ppo`) see 100 flocks a seed, since a simulated flock-day costs
 ~10-20 ms of Cowell integration, and do not learn to phase. This script asks whether that is the budget: it
-trains parameter-shared PPO (`agents/hyperparams/shared_ppo.yml`'s settings, a larger budget) on
+trains an entrant's recipe (`--entrant`: `shared_ppo`, `ppo` or `residual_ppo`, the settings of its file in
+`agents/hyperparams/`, its wrappers and multi-agent view included) with a larger budget on
 `LinearFlockEnv`, PhaseDrag-v0 with its day replaced by the linearised dynamics that `phase_lp_mpc` plans
 with (Sin, Arcak & Packard, arXiv 1710.00104, Sec. II: each day a satellite's semi-major axis falls by its
 decay at its high-drag share, and its mean motion follows Kepler's third law), then flies the policy,
@@ -81,6 +82,18 @@ class LinearFlockEnv(PhaseDragEnv):
         return np.maximum(self._sma_lin, floor)
 
 
+def surrogate_env(wrappers: list[dict[str, Any]]) -> Any:
+    """`LinearFlockEnv` behind an entrant's `orbit_gym.wrappers` (it answers to PhaseDrag-v0's spec, whose
+    interface it has)."""
+    import gymnasium as gym
+
+    from orbit_gym.wrappers import wrap
+
+    env = LinearFlockEnv()
+    env.spec = gym.spec("PhaseDrag-v0")
+    return wrap(env, wrappers)
+
+
 def surrogate_parallel_env(**kwargs: Any) -> Any:
     """The PettingZoo view (`orbit_gym.multiagent.phase_drag_v0`) over `LinearFlockEnv`."""
     from orbit_gym.multiagent.phase_drag_v0 import PhaseDragParallelEnv
@@ -92,7 +105,8 @@ def surrogate_parallel_env(**kwargs: Any) -> Any:
 
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--steps", type=int, default=4_380_000, help="agent steps (12 a flock-day; 4.38M: 1,000 flocks)")
+    p.add_argument("--entrant", choices=("shared_ppo", "ppo", "residual_ppo"), default="shared_ppo")
+    p.add_argument("--flocks", type=int, default=1000, help="training flocks of 365 days (the shipped runs: 100)")
     p.add_argument("--episodes", type=int, default=20, help="held-out PhaseDrag-v0 flocks (seeds 1000..)")
     p.add_argument("--seed", type=int, default=0, help="training seed")
     p.add_argument("--n-envs", type=int, default=4, help="surrogate flocks side by side")
@@ -104,41 +118,48 @@ def main(argv: list[str] | None = None) -> int:
     from flock import FlockPolicy, run_episodes
     from intervals import iqm_interval, mean_interval
     from stable_baselines3 import PPO
-    from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
+    from stable_baselines3.common.vec_env import DummyVecEnv, VecMonitor, VecNormalize
 
     from orbit_gym.sb3 import SharedPolicyVecEnv
+    from orbit_gym.wrappers import uses
 
     torch.set_num_threads(1)  # as agents/train.py: one core a run
-    hp = yaml.safe_load((ROOT / "agents" / "hyperparams" / "shared_ppo.yml").read_text())["PhaseDrag-v0"]
-    multiagent = hp.pop("multiagent")
+    hp = yaml.safe_load((ROOT / "agents" / "hyperparams" / f"{args.entrant}.yml").read_text())["PhaseDrag-v0"]
+    multiagent, wrappers = hp.pop("multiagent", None), hp.pop("wrappers", [])
     for key in ("n_envs", "n_timesteps", "policy", "normalize"):
         hp.pop(key)
-    venv = SharedPolicyVecEnv(lambda: surrogate_parallel_env(**multiagent), args.n_envs)
+    if multiagent is not None:
+        venv: Any = SharedPolicyVecEnv(lambda: surrogate_parallel_env(**multiagent), args.n_envs)
+    else:
+        venv = DummyVecEnv([lambda: surrogate_env(wrappers) for _ in range(args.n_envs)])
+    steps = args.flocks * 365 * (12 if multiagent is not None else 1)  # SB3 counts every agent's step
     venv.seed(args.seed)
     venv = VecNormalize(VecMonitor(venv), gamma=hp["gamma"])
     model = PPO("MlpPolicy", venv, seed=args.seed, device="cpu", verbose=0, **hp)
     started = time.perf_counter()
     done_steps = 0
     chunk = hp["n_steps"] * venv.num_envs * 20
-    while done_steps < args.steps:
-        model.learn(min(chunk, args.steps - done_steps), reset_num_timesteps=False)
+    while done_steps < steps:
+        model.learn(min(chunk, steps - done_steps), reset_num_timesteps=False)
         done_steps = model.num_timesteps
         buf = [e["r"] for e in model.ep_info_buffer]
         mean = float(np.mean(buf)) if buf else float("nan")
-        print(f"[{done_steps:,} agent steps, {time.perf_counter() - started:.0f} s] training return {mean:.1f} "
-              f"(mean of the last {len(buf)} agent episodes)", flush=True)  # fmt: skip
+        print(f"[{done_steps:,} steps, {time.perf_counter() - started:.0f} s] training return {mean:.1f} "
+              f"(mean of the last {len(buf)} episodes: an agent's own with multiagent)", flush=True)  # fmt: skip
     train_s = time.perf_counter() - started
     args.out.mkdir(parents=True, exist_ok=True)
     model.save(args.out / "model.zip")
     venv.save(str(args.out / "vecnormalize.pkl"))
     venv.training, venv.norm_reward = False, False
-    policy = FlockPolicy("surrogate_ppo", model, venv, multiagent, {}, ["model"])
+    policy = FlockPolicy(args.entrant, model, venv, multiagent, {}, uses(wrappers), wrappers=wrappers)
     flown = run_episodes(policy, args.episodes, 1000, {})
     published = json.loads((ROOT / "agents" / "pretrained" / "benchmark" / "results.json").read_text())
     laws = published["tasks"]["PhaseDrag-v0"]["policies"]
     r = np.array(flown["return"])
     iqm, low, high = iqm_interval(r.reshape(-1, 1), 2000)
     report: dict[str, Any] = {
+        "entrant": args.entrant,
+        "flocks": args.flocks,
         "steps": done_steps,
         "train_seconds": train_s,
         "return_iqm": [iqm, low, high],
@@ -147,9 +168,9 @@ def main(argv: list[str] | None = None) -> int:
         "altitude_loss_km": float(np.mean(flown["altitude_loss_km"])),
         "episodes": flown,
     }
-    print(f"trained {done_steps:,} agent steps in {train_s:.0f} s; on PhaseDrag-v0's held-out flocks: return IQM "
-          f"{iqm:.1f} [{low:.1f}, {high:.1f}], phased {100 * report['phased']:.0f} %, days {report['days']:.0f}, "
-          f"altitude lost {report['altitude_loss_km']:.1f} km")  # fmt: skip
+    print(f"{args.entrant} trained on {args.flocks:,} linearised flocks in {train_s:.0f} s; on PhaseDrag-v0's "
+          f"held-out flocks: return IQM {iqm:.1f} [{low:.1f}, {high:.1f}], phased {100 * report['phased']:.0f} %, "
+          f"days {report['days']:.0f}, altitude lost {report['altitude_loss_km']:.1f} km")  # fmt: skip
     for law in ("phase_pd", "phase_lp_mpc"):
         ref = np.array(laws[law]["per_run"][0]["return"][: args.episodes])
         ref_days = np.array(laws[law]["per_run"][0]["days"][: args.episodes])
