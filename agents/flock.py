@@ -52,25 +52,14 @@ def check_multiagent(spec: Any) -> dict[str, Any] | None:
     return dict(spec)
 
 
-def check_wrappers(specs: Any, env_kwargs: dict[str, Any]) -> list[dict[str, Any]]:
-    """The entry's `wrappers` list (orbit_gym.wrappers) for the centralised flock, checked by building it once
-    over the flock's observation space (UserError naming the bad entry)."""
+def observation_space(env_kwargs: dict[str, Any]) -> Any:
+    """A box of the centralised flock's observation shape (4N + 1,), to check wrappers against (only the
+    shape matters there)."""
     from gymnasium import spaces
 
     from orbit_gym.envs.phase_drag import N_FEATURES
-    from orbit_gym.wrappers import augmenter
 
-    if not isinstance(specs, list):
-        raise UserError(f"--hyperparams: wrappers must be a list of {{name: ..., ...}} entries (got {specs!r})")
-    if not specs:
-        return []
-    n = int(env_kwargs.get("n_satellites", 12))
-    space = spaces.Box(-10.0, 10.0, (N_FEATURES * n + 1,), np.float32)
-    try:
-        augmenter(specs, space, "PhaseDrag-v0")
-    except ValueError as exc:
-        raise UserError(f"--hyperparams: {exc}") from None
-    return [dict(w) for w in specs]
+    return spaces.Box(-10.0, 10.0, (N_FEATURES * int(env_kwargs.get("n_satellites", 12)) + 1,), np.float32)
 
 
 def vec_env(
@@ -316,11 +305,11 @@ def policies_for(pretrained: Path, notes: list[str]) -> dict[str, list[FlockPoli
 __all__ = [
     "FLOCK_EPISODES",
     "FlockPolicy",
-    "check_wrappers",
     "evaluate",
     "is_flock",
     "load",
     "markdown",
+    "observation_space",
     "run_episodes",
     "vec_env",
 ]

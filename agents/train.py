@@ -235,7 +235,7 @@ def flock_entry(config: dict[str, Any], hp: dict[str, Any], env_kwargs: dict[str
     wrappers = hp.pop("wrappers", None) or []
     if multiagent is not None and wrappers:
         raise UserError("--hyperparams: PhaseDrag-v0's wrappers act on the centralised env, not with multiagent")
-    config["wrappers"] = flock.check_wrappers(wrappers, env_kwargs)
+    config["wrappers"] = check_wrappers(wrappers, "PhaseDrag-v0", flock.observation_space(env_kwargs))
     if multiagent is not None:
         config["multiagent"] = multiagent
     config["uses"] = policy_uses("ppo", config["wrappers"])
@@ -277,8 +277,9 @@ def finish_plan(
     return config, source[0], source[1], notes
 
 
-def check_wrappers(specs: Any, env_id: str) -> list[dict[str, Any]]:
-    """The hyperparameter entry's `wrappers` list (orbit_gym.wrappers), checked by building it once."""
+def check_wrappers(specs: Any, env_id: str, space: Any = None) -> list[dict[str, Any]]:
+    """The hyperparameter entry's `wrappers` list (orbit_gym.wrappers), checked by building it once over the
+    task's observation space (`space`, else the vector env's)."""
     from orbit_gym.envs import vector_env_class
     from orbit_gym.wrappers import augmenter
 
@@ -286,7 +287,8 @@ def check_wrappers(specs: Any, env_id: str) -> list[dict[str, Any]]:
         raise UserError(f"--hyperparams: wrappers must be a list of {{name: ..., ...}} entries (got {specs!r})")
     if not specs:
         return []
-    space = vector_env_class(env_id)(1).single_observation_space
+    if space is None:
+        space = vector_env_class(env_id)(1).single_observation_space
     try:
         augmenter(specs, space, env_id)  # type: ignore[arg-type]
     except ValueError as exc:
