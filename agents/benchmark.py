@@ -444,7 +444,6 @@ def main(argv: list[str] | None = None) -> int:
     }
     if earlier is not None:  # --update: the tasks not evaluated now, as published
         results["tasks"] = {k: v for k, v in earlier["tasks"].items() if k not in tasks}
-    sections = [section(env_id, task, results) for env_id, task in results["tasks"].items()]
     args.out.parent.mkdir(parents=True, exist_ok=True)
     staging = Path(tempfile.mkdtemp(prefix=".bench-", dir=args.out.parent))
     try:
@@ -457,11 +456,9 @@ def main(argv: list[str] | None = None) -> int:
             if flock.is_flock(env_id):
                 task = flock.evaluate(policies[env_id], flocks, args.seed, flock_kwargs, reps)
                 results["tasks"][env_id] = task
-                sections.append(flock.markdown(task, flocks, args.seed))
                 continue
             task = evaluate_task(env_id, policies[env_id], episodes, args.seed, env_kwargs, reps)
             results["tasks"][env_id] = task
-            sections.append(markdown(env_id, task, episodes, args.seed))
             if shifts and env_id in SHIFT_TASKS:
                 task["shifts"] = {}
                 for name in shifts:
@@ -469,10 +466,12 @@ def main(argv: list[str] | None = None) -> int:
                     kwargs = {**env_kwargs, **SHIFTS[name][0]}
                     shifted = evaluate_task(env_id, policies[env_id], episodes, args.seed, kwargs, reps)
                     task["shifts"][name] = {"env_kwargs": kwargs, "policies": shift_rows(task, shifted, reps)}
-                sections.append(shift_markdown(env_id, task))
             files += plots(env_id, task, staging)
         results["seconds"] = time.time() - started
         results["files"] = files
+        # the registry's order, whatever was updated: the headline's rows and the sections read task by task
+        results["tasks"] = {e: results["tasks"][e] for e in ENV_IDS + FLOCK_IDS if e in results["tasks"]}
+        sections = [section(env_id, task, results) for env_id, task in results["tasks"].items()]
         command = "python agents/benchmark.py" + (" --quick" if args.quick else "")
         command += "".join(f" --env {e}" for e in args.env or [])
         command += "".join(f" --shift {name}" for name in shifts) + (" --update" if args.update else "") + " --out DIR"

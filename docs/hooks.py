@@ -251,7 +251,8 @@ def on_page_markdown(markdown: str, page: Any, config: Any, files: Files) -> str
 
     def include(m: re.Match[str]) -> str:
         text = readme_section(m.group(2).strip(), int(m.group(1) or 2))
-        return re.sub(r"!\[([^\]]*)\]\(([^)]+\.png)\)", rf"![\1]({up}readme/\2)", text)
+        text = re.sub(r"!\[([^\]]*)\]\(([^)]+\.png)\)", rf"![\1]({up}readme/\2)", text)
+        return re.sub(r"\]\(docs/", f"]({up}", text)  # the README's links into docs/, from this page
 
     markdown = markdown.replace("<!-- benchmark -->", benchmark_tables(up))
     markdown = re.sub(r"<!-- benchmark: (\S+) -->", lambda m: benchmark_section(m.group(1)), markdown)

@@ -7,6 +7,7 @@
     env = KalmanEstimate(gym.make("OrbitKeepRealistic-v0"))          # + the filter's estimate and its sigma
     env = Residual(gym.make("SlotKeep-v0"), law="slot_mpc")          # slot_mpc + a bounded correction
     env = Residual(gym.make("PhaseDrag-v0"), law="phase_pd")         # the flock: phase_pd + N corrections
+    env = Pulse(gym.make("OrbitKeepRealistic-v1"), levels=[0.5])      # on/off burns at half thrust
     env = wrap(gym.make("SlotKeep-v0"), [{"name": "residual", "law": "slot_mpc"}])  # the same, from a config
 
 Each wrapper is a thin Gymnasium shell over an `Augmenter`: a batched, stateful map from the task's
@@ -18,12 +19,13 @@ evaluation scripts, so a policy trained through one meets exactly the same input
 An augmenter reads the observation and nothing else: not `info`, not the env's hidden scenario. What it
 computes is what a spacecraft's guidance computer could compute from the same telemetry. `USES` maps each
 wrapper to the label it gives a policy (`history`, `filter`, `planner`; the benchmark's `uses` key; none
-for `along_track`, an action map that reads nothing).
+for `along_track` and `pulse`, action maps that read nothing).
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from itertools import pairwise
 from typing import Any, ClassVar
 
 import gymnasium as gym
@@ -280,6 +282,45 @@ class AlongTrackAugmenter(Augmenter):
         return out
 
 
+class PulseAugmenter(Augmenter):
+    """Along-track burns at fixed levels: the action Box(-1, 1, (1,)) fires nothing at or below 0, and above 0
+    the first, second, ... of `levels` (fractions of the maximum thrust, rising) as it passes 0, 1/L, 2/L, ...
+    of (0, 1] (radial and normal 0).
+
+    The classical laws burn in pulses at a fixed level above the minimum throttle (`Deadband`, `SlotMPC`):
+    under a continuous action a Gaussian policy's mean must learn to jump from 0 to the pulse level where the
+    noisy sma error crosses a threshold, and averages the two below the minimum throttle where it is unsure
+    (what the behaviour clone of `mpc` showed). Here the policy learns only when to fire (and how hard). The
+    map reads nothing: the policy's `uses` is unchanged."""
+
+    def __init__(self, observation_space: spaces.Box, levels: Sequence[float] = (0.5,)) -> None:
+        super().__init__(observation_space)
+        try:
+            lv = [float(x) for x in levels if not isinstance(x, bool | str)]
+            ok = len(lv) == len(levels) and len(lv) >= 1
+        except TypeError:
+            ok = False
+        if not ok or not all(0.0 < x <= 1.0 for x in lv) or any(b <= a for a, b in pairwise(lv)):
+            raise ValueError(
+                f"levels: must be rising fractions of the maximum thrust in (0, 1], at least one (got {levels!r})"
+            )
+        self.levels = np.array([0.0, *lv], dtype=np.float32)
+
+    def _step(self, obs: NDArray[np.float32], starts: NDArray[np.bool_], rows: Rows) -> NDArray[np.float32]:
+        return obs
+
+    def action_space(self, inner: spaces.Box) -> spaces.Box:
+        return spaces.Box(-1.0, 1.0, (1,), np.float32)
+
+    def action(self, actions: NDArray[np.float32], rows: Rows | None = None) -> NDArray[np.float32]:
+        a = np.asarray(actions, dtype=np.float64).reshape(-1)
+        n = self.levels.size - 1
+        k = np.where(a > 0.0, np.minimum(np.ceil(a * n), n), 0).astype(np.int64)
+        out = np.zeros((a.shape[0], 3), dtype=np.float32)
+        out[:, 1] = self.levels[k]
+        return out
+
+
 class ChainAugmenter(Augmenter):
     """Augmenters applied in order (observations through the first, then the next); actions go back through
     them in reverse."""
@@ -317,6 +358,7 @@ WRAPPERS: dict[str, type[Augmenter]] = {
     "kalman": KalmanAugmenter,
     "residual": ResidualAugmenter,
     "along_track": AlongTrackAugmenter,
+    "pulse": PulseAugmenter,
 }
 """the wrapper names of a config's `wrappers` list"""
 USES: dict[str, str] = {name: cls.uses for name, cls in WRAPPERS.items()}
@@ -421,8 +463,16 @@ class AlongTrack(Augment):
         super().__init__(env, [{"name": "along_track"}])
 
 
+class Pulse(Augment):
+    """Along-track burns at fixed `levels` of the maximum thrust (action Box(-1, 1, (1,)): none at or below 0)."""
+
+    def __init__(self, env: gym.Env[Any, Any], levels: Sequence[float] = (0.5,)) -> None:
+        gym.utils.RecordConstructorArgs.__init__(self, levels=list(levels))
+        super().__init__(env, [{"name": "pulse", "levels": list(levels)}])
+
+
 SHELLS: dict[str, type[Augment]] = {"history": History, "kalman": KalmanEstimate, "residual": Residual,
-                                    "along_track": AlongTrack}  # fmt: skip
+                                    "along_track": AlongTrack, "pulse": Pulse}  # fmt: skip
 """wrapper name -> its Gymnasium shell (rl-baselines3-zoo's `env_wrapper: orbit_gym.wrappers.<shell>`)"""
 
 
@@ -511,6 +561,8 @@ __all__ = [
     "HistoryAugmenter",
     "KalmanAugmenter",
     "KalmanEstimate",
+    "Pulse",
+    "PulseAugmenter",
     "Residual",
     "ResidualAugmenter",
     "augmenter",

@@ -52,9 +52,22 @@ SlotKeep-v0: &slot_v0
 # The -v1 tasks (storms as they happen): -v0's searched values (the -v1 observation adds the forecast's four
 # entries; no search of its own) with three times the budget: -v0's learning curves still rose at 1 M steps,
 # and 3 M steps take ~8 min here (the 60 min bar allows far more).
+# OrbitKeepRealistic-v1 burns in pulses (orbit_gym.wrappers.Pulse: on/off at half thrust, the dead band's
+# level) with a wider initial noise: of five variants at 3 M steps, seed 0 each, on the 20 tuning episodes
+# (seeds 100-119; deadband 879.0, the continuous action 739.1): pulses at 0.5, log_std -1.81 803.7; -0.7 819.7
+# (this entry); levels 0.5 and 1.0 785.8 (k 8), 789.3 (k 16); without the history 595.8. On SlotKeep-v1 the
+# pulses scored 561.6 against 578.8, so that entry keeps the continuous action.
 OrbitKeepRealistic-v1:
   <<: *realistic_v0
+  wrappers:
+    - {name: history, k: 8}
+    - {name: pulse, levels: [0.5]}
   n_timesteps: 3000000
+  policy_kwargs:
+    log_std_init: -0.7
+    net_arch:
+      pi: [128, 128]
+      vf: [128, 128]
 SlotKeep-v1:
   <<: *slot_v0
   n_timesteps: 3000000

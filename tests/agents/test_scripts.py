@@ -613,6 +613,14 @@ def test_benchmark_adds_the_flock_to_published_results_with_update(
     text = (out / "results.md").read_text()
     assert "### SlotKeep-v0" in text and "### PhaseDrag-v0" in text and "### Headline" in text
     assert all((out / f).is_file() for f in after["files"])
+    # a task the registry lists first, added last, still comes first: in results.json and in every table
+    done = _run([*BENCHMARK, "--quick", "--env", "OrbitKeep-v0", "--pretrained", str(pretrained), "--update",
+                 "--out", str(out)])  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    tasks = list(json.loads((out / "results.json").read_text())["tasks"])
+    assert tasks == ["OrbitKeep-v0", "SlotKeep-v0", "PhaseDrag-v0"]
+    text = (out / "results.md").read_text()
+    assert text.index("### OrbitKeep-v0\n") < text.index("### SlotKeep-v0\n") < text.index("### PhaseDrag-v0")
     missing = _run([*BENCHMARK, "--quick", "--env", "PhaseDrag-v0", "--update", "--out", str(tmp_path / "none")])
     assert missing.returncode == 2 and "--update:" in missing.stderr
 

@@ -205,6 +205,37 @@ def test_along_track_commands_one_entry_and_carries_no_label() -> None:
     assert uses([{"name": "along_track"}]) == [] and uses([{"name": "along_track"}, {"name": "kalman"}]) == ["filter"]
 
 
+def test_pulse_fires_its_levels_or_nothing_and_carries_no_label() -> None:
+    """pulse: an action at or below 0 is no burn, above 0 a burn at the first of `levels` up to 1/L, the second
+    up to 2/L, ...; the wrapped env equals the bare env fed [0, that level, 0], step for step; bad levels are
+    a one-line error."""
+    from orbit_gym.wrappers import Pulse, PulseAugmenter
+
+    two = PulseAugmenter(gym.spaces.Box(-1, 1, (3,)), levels=[0.4, 1.0])
+    a = np.array([[-1.0], [0.0], [1e-6], [0.5], [0.5001], [1.0], [3.0]], dtype=np.float32)
+    assert np.array_equal(two.action(a)[:, 1], np.float32([0, 0, 0.4, 0.4, 1.0, 1.0, 1.0]))
+    assert not two.action(a)[:, [0, 2]].any()
+    wrapped = Pulse(gym.make("OrbitKeepRealistic-v1", episode_days=0.5), levels=[0.6])
+    bare = gym.make("OrbitKeepRealistic-v1", episode_days=0.5)
+    assert wrapped.action_space == gym.spaces.Box(-1.0, 1.0, (1,), np.float32)
+    check_env(wrapped, skip_render_check=True)
+    o1, _ = wrapped.reset(seed=4)
+    o2, _ = bare.reset(seed=4)
+    assert np.array_equal(o1, o2)
+    fired = 0
+    for act in np.random.default_rng(2).uniform(-1.5, 1.5, (40, 1)).astype(np.float32):
+        o1, r1, *_ = wrapped.step(act)
+        along = np.float32(0.6) if act[0] > 0 else np.float32(0.0)
+        fired += int(along > 0)
+        o2, r2, *_ = bare.step(np.array([0.0, along, 0.0], dtype=np.float32))
+        assert np.array_equal(o1, o2) and r1 == r2
+    assert 0 < fired < 40
+    assert uses([{"name": "pulse"}, {"name": "history", "k": 2}]) == ["history"]
+    for levels in ([], [0.0], [1.5], [0.8, 0.5], [True], "half", 0.5):
+        with pytest.raises(ValueError, match=r"levels: must be rising fractions of the maximum thrust in \(0, 1\]"):
+            wrap(gym.make("OrbitKeep-v0"), [{"name": "pulse", "levels": levels}])
+
+
 def test_rl_zoo_env_wrapper_names_the_same_wrappers() -> None:
     from orbit_gym.wrappers import specs_from_env_wrapper
 

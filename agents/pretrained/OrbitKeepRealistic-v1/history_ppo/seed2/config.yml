@@ -5,6 +5,9 @@ env_kwargs: {}
 wrappers:
 - name: history
   k: 8
+- name: pulse
+  levels:
+  - 0.5
 uses:
 - history
 hyperparams:
@@ -23,7 +26,7 @@ hyperparams:
   vf_coef: 0.5
   max_grad_norm: 0.5
   policy_kwargs:
-    log_std_init: -1.81
+    log_std_init: -0.7
     net_arch:
       pi:
       - 128
