@@ -282,7 +282,7 @@ class AlongTrackAugmenter(Augmenter):
         return out
 
 
-class PulseAugmenter(Augmenter):
+class PulseAugmenter(AlongTrackAugmenter):
     """Along-track burns at fixed levels: the action Box(-1, 1, (1,)) fires nothing at or below 0, and above 0
     the first, second, ... of `levels` (fractions of the maximum thrust, rising) as it passes 0, 1/L, 2/L, ...
     of (0, 1] (radial and normal 0).
@@ -295,30 +295,19 @@ class PulseAugmenter(Augmenter):
 
     def __init__(self, observation_space: spaces.Box, levels: Sequence[float] = (0.5,)) -> None:
         super().__init__(observation_space)
-        try:
-            lv = [float(x) for x in levels if not isinstance(x, bool | str)]
-            ok = len(lv) == len(levels) and len(lv) >= 1
-        except TypeError:
-            ok = False
-        if not ok or not all(0.0 < x <= 1.0 for x in lv) or any(b <= a for a, b in pairwise(lv)):
+        lv = list(levels) if isinstance(levels, Sequence) and not isinstance(levels, str) else []
+        fractions = all(isinstance(x, int | float) and not isinstance(x, bool) and 0.0 < x <= 1.0 for x in lv)
+        if not lv or not fractions or any(b <= a for a, b in pairwise(lv)):
             raise ValueError(
                 f"levels: must be rising fractions of the maximum thrust in (0, 1], at least one (got {levels!r})"
             )
         self.levels = np.array([0.0, *lv], dtype=np.float32)
 
-    def _step(self, obs: NDArray[np.float32], starts: NDArray[np.bool_], rows: Rows) -> NDArray[np.float32]:
-        return obs
-
-    def action_space(self, inner: spaces.Box) -> spaces.Box:
-        return spaces.Box(-1.0, 1.0, (1,), np.float32)
-
     def action(self, actions: NDArray[np.float32], rows: Rows | None = None) -> NDArray[np.float32]:
         a = np.asarray(actions, dtype=np.float64).reshape(-1)
         n = self.levels.size - 1
         k = np.where(a > 0.0, np.minimum(np.ceil(a * n), n), 0).astype(np.int64)
-        out = np.zeros((a.shape[0], 3), dtype=np.float32)
-        out[:, 1] = self.levels[k]
-        return out
+        return super().action(self.levels[k], rows)  # the level as the along-track command
 
 
 class ChainAugmenter(Augmenter):
