@@ -55,12 +55,16 @@ SlotKeep-v0: &slot_v0
 # OrbitKeepRealistic-v1 burns in pulses (orbit_gym.wrappers.Pulse: on/off at half thrust, the dead band's
 # level) with a wider initial noise: of five variants at 3 M steps, seed 0 each, on the 20 tuning episodes
 # (seeds 100-119; deadband 879.0, the continuous action 739.1): pulses at 0.5, log_std -1.81 803.7; -0.7 819.7
-# (this entry); levels 0.5 and 1.0 785.8 (k 8), 789.3 (k 16); without the history 595.8. On SlotKeep-v1 the
-# pulses scored 561.6 against 578.8, so that entry keeps the continuous action.
-OrbitKeepRealistic-v1:
+# (k 8); levels 0.5 and 1.0 785.8 (k 8), 789.3 (k 16); without the history 595.8. A second screen of the
+# history's length with these pulses: k 32 859.3 (this entry), k 64 830.1, k 32 with gamma 0.995 and
+# gae_lambda 0.98 851.0.
+# SlotKeep-v1 flies the same recipe (on the tuning episodes 723.5; slot_deadband 657.5). At -v0's slot values
+# (k 4, learning rate 2.9e-4, 10 epochs, 64-unit layers) the pulses scored 561.6 against the continuous
+# action's 578.8: training peaked at 0.4 M steps and then fell away.
+OrbitKeepRealistic-v1: &realistic_v1
   <<: *realistic_v0
   wrappers:
-    - {name: history, k: 8}
+    - {name: history, k: 32}
     - {name: pulse, levels: [0.5]}
   n_timesteps: 3000000
   policy_kwargs:
@@ -69,5 +73,4 @@ OrbitKeepRealistic-v1:
       pi: [128, 128]
       vf: [128, 128]
 SlotKeep-v1:
-  <<: *slot_v0
-  n_timesteps: 3000000
+  <<: *realistic_v1

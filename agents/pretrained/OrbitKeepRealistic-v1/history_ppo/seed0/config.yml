@@ -4,7 +4,7 @@ seed: 0
 env_kwargs: {}
 wrappers:
 - name: history
-  k: 8
+  k: 32
 - name: pulse
   levels:
   - 0.5

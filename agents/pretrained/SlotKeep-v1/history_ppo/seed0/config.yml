@@ -4,7 +4,10 @@ seed: 0
 env_kwargs: {}
 wrappers:
 - name: history
-  k: 4
+  k: 32
+- name: pulse
+  levels:
+  - 0.5
 uses:
 - history
 hyperparams:
@@ -14,23 +17,23 @@ hyperparams:
   normalize: true
   n_steps: 256
   batch_size: 512
-  n_epochs: 10
-  gamma: 0.98
+  n_epochs: 5
+  gamma: 0.99
   gae_lambda: 0.95
-  learning_rate: 0.000289
+  learning_rate: 0.000125
   clip_range: 0.2
   ent_coef: 0.0
   vf_coef: 0.5
   max_grad_norm: 0.5
   policy_kwargs:
-    log_std_init: -1.37
+    log_std_init: -0.7
     net_arch:
       pi:
-      - 64
-      - 64
+      - 128
+      - 128
       vf:
-      - 64
-      - 64
+      - 128
+      - 128
 run:
   eval_freq: 100000
   checkpoint_freq: 200000
