@@ -9,7 +9,9 @@ Hyperparameters come from agents/hyperparams/<algo>.yml (keyed by env id, in
 rl-baselines3-zoo's format, `lin_<x>` for a linearly falling learning rate or
 clip range) and can be overridden on the command line. An entry's `wrappers`
 put the policy behind orbit_gym.wrappers; its `demonstrations` start PPO from
-a behaviour clone of a classical law (agents/demonstrations.py). On the flock
+a behaviour clone of a classical law (agents/demonstrations.py); its
+`ensemble: K` makes the run's policy the mean action of its final model and
+the K - 1 checkpoints before it (members/, agents/ensemble.py). On the flock
 (PhaseDrag-v0, PPO only) an entry's `multiagent` key trains one policy shared
 by every satellite on the PettingZoo env (agents/flock.py); its `wrappers`
 act on the centralised env (a residual on phase_pd). The run folder holds
@@ -20,8 +22,11 @@ best_vecnormalize.pkl, evaluations.npz and learning_curve.png,
 checkpoints/<algo>_<n>_steps.zip (each with its own statistics; SAC's replay
 buffer is not saved, so a resumed SAC run refills it), command.txt and
 TensorBoard logs (tb/: SB3's, and `orbit/` time in band, delta-v, drag
-delta-v and efficiency of the last 100 training episodes). Each evaluation
-prints one line; the run ends with a summary.
+delta-v and efficiency of the last 100 training episodes). Every evaluation
+runs the same episodes (seeds from seed + 10,000, one sub-env each), so the
+learning curve and the best model compare policies on common episodes, not
+on each evaluation's own draw; each prints one line, and the run ends with a
+summary.
 
 Evaluation and checkpoint intervals default to a tenth and a fifth of the
 budget (at most 100k and 200k steps), so a short run still writes them.
@@ -41,6 +46,7 @@ from pathlib import Path
 from typing import Any
 
 import demonstrations
+import ensemble
 import flock
 import yaml
 from runs import (
@@ -211,6 +217,9 @@ def plan(args: Any) -> tuple[dict[str, Any], Path | None, Path | None, list[str]
             if algo != "ppo":
                 raise UserError(f"--hyperparams: demonstrations start a PPO policy (got --algo {algo})")
             config["demonstrations"] = demos
+        size = ensemble.check(hp.pop("ensemble", None), algo)
+        if size is not None:
+            config["ensemble"] = size
         config["uses"] = policy_uses(algo, config["wrappers"]) + (["demonstrations"] if demos else [])
         config["hyperparams"] = hp
         config["run"] = {}
@@ -226,7 +235,7 @@ def flock_entry(config: dict[str, Any], hp: dict[str, Any], env_kwargs: dict[str
     flock.check_kwargs(env_kwargs)
     if config["algo"] != "ppo":
         raise UserError(f"--algo: PhaseDrag-v0's entrants are PPO (got {config['algo']})")
-    for key in ("env_wrapper", "demonstrations"):
+    for key in ("env_wrapper", "demonstrations", "ensemble"):
         if hp.get(key):
             raise UserError(f"--hyperparams: PhaseDrag-v0 takes no {key}")
         hp.pop(key, None)
@@ -270,6 +279,12 @@ def finish_plan(
     run.setdefault("eval_freq", min(100_000, max(rollout, total // 10)))
     run.setdefault("checkpoint_freq", min(200_000, max(rollout, total // 5)))
     run.setdefault("eval_episodes", flock.EVAL_EPISODES if flock.is_flock(config["env_id"]) else 8)
+    size = config.get("ensemble")
+    if size and (total - rollout) // run["checkpoint_freq"] < size - 1:
+        raise UserError(
+            f"--hyperparams: ensemble {size} needs {size - 1} checkpoints before the final model; "
+            f"checkpoint_freq {run['checkpoint_freq']:,} over {total:,} steps writes fewer"
+        )
     for name, what in (("eval_freq", "no evaluation"), ("checkpoint_freq", "no checkpoint")):
         if run[name] > total:
             notes.append(f"warning: {name} {run[name]:,} > n_timesteps {total:,}: {what} will be written")
@@ -343,6 +358,20 @@ def main(argv: list[str] | None = None) -> int:
                 stats.save(str(out / BEST_STATS))
             return True
 
+    class SameEpisodes(EvalCallback):
+        """An EvalCallback whose every evaluation runs the same episodes (the eval env reseeded with
+        `episode_seed` first, one sub-env per episode): checkpoints are compared on common episodes, so the
+        best model is the best policy, not the one evaluated on the easiest draw."""
+
+        def __init__(self, episode_seed: int, *args: Any, **kwargs: Any) -> None:
+            super().__init__(*args, **kwargs)
+            self.episode_seed = episode_seed
+
+        def _on_step(self) -> bool:
+            if self.eval_freq > 0 and self.n_calls % self.eval_freq == 0:
+                self.eval_env.seed(self.episode_seed)
+            return bool(super()._on_step())
+
     torch.set_num_threads(args.torch_threads)
     out: Path = args.out
     hp, run, env_kwargs, seed = config["hyperparams"], config["run"], config["env_kwargs"], int(config["seed"])
@@ -359,7 +388,7 @@ def main(argv: list[str] | None = None) -> int:
         eval_episodes *= flock.agents_per_flock(env_kwargs, multiagent)  # SB3 counts each agent's episode
     else:
         train_env = make_sb3_vec_env(env_id, n_envs, seed=seed, wrappers=wrappers, **env_kwargs)
-        eval_env = make_sb3_vec_env(env_id, min(eval_episodes, 8), seed=seed + 10_000, wrappers=wrappers, **env_kwargs)
+        eval_env = make_sb3_vec_env(env_id, eval_episodes, seed=seed + 10_000, wrappers=wrappers, **env_kwargs)
     if hp.get("normalize", False):
         if source_stats is not None:
             train_env = VecNormalize.load(str(source_stats), train_env)
@@ -391,7 +420,8 @@ def main(argv: list[str] | None = None) -> int:
     callbacks = CallbackList(
         [
             metrics,
-            EvalCallback(
+            SameEpisodes(
+                seed + 10_000,
                 eval_env,
                 n_eval_episodes=eval_episodes,
                 eval_freq=max(1, run["eval_freq"] // n_envs),
@@ -431,6 +461,15 @@ def main(argv: list[str] | None = None) -> int:
         train_env.save(str(out / STATS))
     print(f"saved {out / MODEL} after {model.num_timesteps} timesteps")
     print(summary(metrics, model.num_timesteps, out))
+    if config.get("ensemble") and status == 0:
+        rollout = int(hp.get("n_steps", 1)) * n_envs
+        try:
+            steps = ensemble.write_members(out, algo, int(config["ensemble"]), model.num_timesteps, rollout)
+        except UserError as exc:
+            print(f"error: {exc}", file=sys.stderr)
+            return 1
+        print(f"ensemble: the final model and the checkpoints at {', '.join(f'{n:,}' for n in steps)} steps "
+              f"({out / ensemble.MEMBERS})")  # fmt: skip
     print(f"threads: torch {torch.get_num_threads()}, numba {numba_layer()} (the package's choice holds)")
     curve = learning_curve(out)
     if curve is not None:

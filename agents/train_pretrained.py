@@ -6,7 +6,8 @@ An entrant (agents/runs.py's ENTRANTS) is an algorithm and its file in agents/hy
 env behind orbit_gym.wrappers). Each run is `agents/train.py --algo A --hyperparams agents/hyperparams/F
 --env ID --seed S --out runs/pretrained/ID/E/seedS` (the full run folder, with checkpoints and TensorBoard
 logs); when it finishes, what a policy needs and what reproduces it (config.yml, model.zip,
-vecnormalize.pkl, evaluations.npz, learning_curve.png, command.txt, train.log) is copied to
+vecnormalize.pkl, evaluations.npz, learning_curve.png, command.txt, train.log, and a snapshot ensemble's
+members/) is copied to
 agents/pretrained/ID/E/seedS/, replacing an earlier copy. A task an entrant's file has no entry for is
 skipped, and so is a pair in runs.NOT_SHIPPED (RecurrentPPO and SAC on the -v1 tasks) unless --env and
 --entrant both name it. `--jobs` runs that many trainings at once (each uses one core: the default 2 fills
@@ -28,6 +29,7 @@ from pathlib import Path
 from typing import Any
 
 import yaml
+from ensemble import MEMBERS
 from runs import CONFIG, ENTRANTS, MODEL, NOT_SHIPPED, STATS, Parser, positive
 
 from orbit_gym import ENV_IDS, FLOCK_IDS
@@ -106,6 +108,8 @@ def train_one(env_id: str, algo: str, seed: int, runs: Path, shipped: Path) -> s
     for name in KEEP:
         if (out / name).is_file():
             shutil.copy2(out / name, staging / name)
+    if (out / MEMBERS).is_dir():  # a snapshot ensemble's other members (agents/ensemble.py)
+        shutil.copytree(out / MEMBERS, staging / MEMBERS)
     shutil.rmtree(target, ignore_errors=True)
     staging.rename(target)
     return f"{env_id} {algo} seed {seed}: shipped to {target} ({time.time() - started:.0f} s)"

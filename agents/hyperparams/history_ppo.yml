@@ -58,6 +58,12 @@ SlotKeep-v0: &slot_v0
 # (k 8); levels 0.5 and 1.0 785.8 (k 8), 789.3 (k 16); without the history 595.8. A second screen of the
 # history's length with these pulses: k 32 859.3 (this entry), k 64 830.1, k 32 with gamma 0.995 and
 # gae_lambda 0.98 851.0.
+# The policy is a snapshot ensemble (agents/ensemble.py): the mean action of the final model and the
+# checkpoints at 2.2, 2.4, 2.6 and 2.8 M steps, each with its own statistics. On seed 0's run (this host),
+# against the mean of its five members alone, on the 20 tuning episodes and 32 training-side episodes
+# (seeds 10000-10031): 859.7 vs 840.3 and 807.9 vs 792.2 on OrbitKeepRealistic-v1 (deadband 879.0, 806.9),
+# 708.8 vs 702.3 and 627.5 vs 620.4 on SlotKeep-v1 (slot_deadband 657.5, 524.3); averaging the same
+# members' weights instead: 858.6, 788.3, 680.6, 580.6.
 # SlotKeep-v1 flies the same recipe (on the tuning episodes 723.5; slot_deadband 657.5). At -v0's slot values
 # (k 4, learning rate 2.9e-4, 10 epochs, 64-unit layers) the pulses scored 561.6 against the continuous
 # action's 578.8: training peaked at 0.4 M steps and then fell away.
@@ -67,6 +73,7 @@ OrbitKeepRealistic-v1: &realistic_v1
     - {name: history, k: 32}
     - {name: pulse, levels: [0.5]}
   n_timesteps: 3000000
+  ensemble: 5
   policy_kwargs:
     log_std_init: -0.7
     net_arch:

@@ -43,6 +43,9 @@ def test_every_task_and_entrant_ships_three_training_seeds_that_say_what_they_us
                 config = yaml.safe_load((PRETRAINED / env_id / entrant / seed / "config.yml").read_text())
                 assert set(config["uses"]) <= {"history", "recurrent", "filter", "planner", "demonstrations"}
                 assert ("recurrent" in config["uses"]) == (config["algo"] == "recurrent_ppo"), (env_id, entrant)
+                members = PRETRAINED / env_id / entrant / seed / "members"  # a snapshot ensemble's other members
+                size = (config.get("ensemble") or 1) - 1
+                assert len(list(members.glob("*_steps.pt"))) == len(list(members.glob("*_steps.pkl"))) == size
 
 
 def test_train_pretrained_retrains_what_is_shipped() -> None:

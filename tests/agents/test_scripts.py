@@ -204,6 +204,79 @@ def test_bad_training_input_exits_2_with_one_line_and_writes_nothing(tmp_path: P
     assert not out.exists()
 
 
+@pytest.mark.slow
+def test_every_evaluation_runs_the_same_episodes(tmp_path: Path) -> None:
+    import yaml
+
+    frozen = {"n_envs": 4, "n_steps": 256, "batch_size": 256, "n_timesteps": 3072, "normalize": False,
+              "learning_rate": 0.0}  # fmt: skip
+    hyperparams = tmp_path / "frozen.yml"
+    hyperparams.write_text(yaml.safe_dump({"OrbitKeep-v0": frozen}))
+    out = tmp_path / "run"
+    done = _run([*TRAIN, "--hyperparams", str(hyperparams), "--out", str(out), "--eval-freq", "1024",
+                 "--eval-episodes", "3", "--no-progress-bar"])  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    results = np.load(out / "evaluations.npz")["results"]
+    assert results.shape == (3, 3) and len(set(results[0])) == 3  # three evaluations of three different episodes
+    assert (results == results[0]).all()  # a policy that does not learn scores the same: the same episodes each time
+
+
+@pytest.mark.slow
+def test_a_snapshot_ensemble_flies_the_mean_action_of_its_members(tmp_path: Path) -> None:
+    import yaml
+
+    sys.path.insert(0, str(ROOT / "agents"))
+    import ensemble
+    from evaluate import load_policy
+
+    entry = {"n_envs": 4, "n_steps": 256, "batch_size": 256, "n_timesteps": 4096, "normalize": True, "gamma": 0.99,
+             "ensemble": 3}  # fmt: skip
+    hyperparams = tmp_path / "ensemble.yml"
+    hyperparams.write_text(yaml.safe_dump({"OrbitKeep-v0": entry}))
+    out = tmp_path / "run"
+    done = _run([*TRAIN, "--hyperparams", str(hyperparams), "--out", str(out), "--checkpoint-freq", "1024",
+                 "--eval-freq", "2048", "--eval-episodes", "2", "--no-progress-bar"])  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    assert "ensemble: the final model and the checkpoints at 2,048, 3,072 steps" in done.stdout, done.stdout
+    assert sorted(f.name for f in (out / "members").iterdir()) == [
+        "ppo_2048_steps.pt", "ppo_3072_steps.pt", "ppo_vecnormalize_2048_steps.pkl", "ppo_vecnormalize_3072_steps.pkl"
+    ]  # fmt: skip
+    config = yaml.safe_load((out / "config.yml").read_text())
+    assert config["ensemble"] == 3 and "ensemble" not in config["hyperparams"]
+    notes: list[str] = []
+    policy = load_policy(str(out), 5, None, notes)
+    assert isinstance(policy.predictor, ensemble.Ensemble) and len(policy.predictor.members) == 3
+    singles = [load_policy(str(out / "checkpoints" / f"ppo_{n}_steps.zip"), 5, None, notes) for n in (2048, 3072)]
+    obs = np.random.default_rng(0).uniform(-1, 1, (5, 10)).astype(np.float32)
+    for p in (policy, *singles):
+        p.begin(5)
+    final, stats = policy.predictor.members[-1]
+    expected = [p.act(obs) for p in singles] + [final.predict(stats.normalize_obs(obs), deterministic=True)[0]]
+    assert np.allclose(policy.act(obs), np.mean(expected, axis=0), atol=1e-6)  # each member through its own stats
+    assert not np.allclose(expected[0], expected[2])  # the members differ: the mean is not one of them
+    shutil.rmtree(out / "members")
+    single = load_policy(str(out), 5, None, notes)  # an unfinished run: its final model, and a note saying so
+    assert single.predictor is not None and not isinstance(single.predictor, ensemble.Ensemble)
+    assert "no members/ (the run did not finish)" in notes[-1]
+
+
+@pytest.mark.parametrize(
+    ("change", "message"),
+    [({"ensemble": 1}, "ensemble must be an integer in [2, 10]"), ({"ensemble": 4, "n_timesteps": 2048},
+     "ensemble 4 needs 3 checkpoints before the final model")],
+)  # fmt: skip
+def test_a_bad_ensemble_exits_2_and_writes_nothing(tmp_path: Path, change: dict[str, object], message: str) -> None:
+    import yaml
+
+    entry = {"n_envs": 4, "n_steps": 256, "batch_size": 256, "n_timesteps": 4096, "normalize": True, **change}
+    hyperparams = tmp_path / "ensemble.yml"
+    hyperparams.write_text(yaml.safe_dump({"OrbitKeep-v0": entry}))
+    out = tmp_path / "run"
+    done = _run([*TRAIN, "--hyperparams", str(hyperparams), "--out", str(out), "--checkpoint-freq", "1024"])
+    assert done.returncode == 2 and message in done.stderr, done.stderr
+    assert not out.exists()
+
+
 def test_a_new_run_refuses_a_folder_with_checkpoints_and_resume_needs_statistics(tmp_path: Path) -> None:
     out = tmp_path / "run"
     (out / "checkpoints").mkdir(parents=True)

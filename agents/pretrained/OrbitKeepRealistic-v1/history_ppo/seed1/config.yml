@@ -8,6 +8,7 @@ wrappers:
 - name: pulse
   levels:
   - 0.5
+ensemble: 5
 uses:
 - history
 hyperparams:
