@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from runs import CHECKPOINTS, UserError, checkpoint_stats
+from runs import UserError, checkpoints
 
 MEMBERS = "members"
 """the run folder's members/ (train.py writes it, train_pretrained.py ships it)"""
@@ -44,14 +44,7 @@ def write_members(run: Path, prefix: str, size: int, final_steps: int, rollout: 
     import torch
     from stable_baselines3.common.save_util import load_from_zip_file
 
-    found = []
-    for f in (run / CHECKPOINTS).glob(f"{prefix}_*_steps.zip"):
-        steps = int(f.name[len(prefix) + 1 : -len("_steps.zip")])
-        stats = checkpoint_stats(f)
-        if steps <= final_steps - rollout and stats is not None and stats.is_file():
-            found.append((steps, f, stats))
-    found.sort()
-    chosen = found[-(size - 1) :] if size > 1 else []
+    chosen = [c for c in checkpoints(run) if c[0] <= final_steps - rollout][-(size - 1) :]
     if len(chosen) < size - 1:
         raise UserError(f"ensemble: {size} members need {size - 1} checkpoints before the final model ({run})")
     staging = run / (MEMBERS + ".new")
@@ -68,7 +61,7 @@ def write_members(run: Path, prefix: str, size: int, final_steps: int, rollout: 
 
 
 class Ensemble:
-    """The mean deterministic action of `members`, (model, normaliser or None) pairs; `predict` takes the raw
+    """The mean deterministic action of `members`, (model, VecNormalize) pairs; `predict` takes the raw
     observation (each member normalises it with its own statistics), as SB3's does."""
 
     def __init__(self, members: list[tuple[Any, Any]]) -> None:
@@ -77,10 +70,7 @@ class Ensemble:
     def predict(
         self, obs: np.ndarray, state: Any = None, episode_start: Any = None, deterministic: bool = True
     ) -> tuple[np.ndarray, None]:
-        actions = [
-            model.predict(obs if stats is None else stats.normalize_obs(obs), deterministic=True)[0]
-            for model, stats in self.members
-        ]
+        actions = [model.predict(stats.normalize_obs(obs), deterministic=True)[0] for model, stats in self.members]
         return np.mean(np.asarray(actions, dtype=np.float64), axis=0).astype(np.float32), None
 
 

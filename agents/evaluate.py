@@ -135,8 +135,6 @@ def load_policy(spec: str, n_envs: int, override: dict[str, Any] | None, notes: 
         notes.append(f"{spec}: rl_zoo3 keeps only the final statistics; {model_file} runs with {stats}")
     config = run_config(model_file)
     env_id, env_kwargs = trained_env(spec, config, override, notes)
-    from stable_baselines3.common.vec_env import VecNormalize
-
     from orbit_gym.sb3 import OrbitKeepSB3VecEnv
 
     algo = "ppo" if config is None else str(config.get("algo", "ppo"))
@@ -147,7 +145,7 @@ def load_policy(spec: str, n_envs: int, override: dict[str, Any] | None, notes: 
     wrappers = [] if config is None else list(config.get("wrappers") or [])
     try:
         venv = OrbitKeepSB3VecEnv(n_envs, env_id=env_id, wrappers=wrappers, **env_kwargs)
-        normalizer = VecNormalize.load(str(stats), venv)
+        normalizer = frozen_stats(stats, venv)
     except Exception as exc:
         raise UserError(f"--policy {spec!r}: cannot load {stats}: {exc}") from None
     if model.action_space.shape != venv.action_space.shape:  # a model file away from its run's config.yml
@@ -157,8 +155,6 @@ def load_policy(spec: str, n_envs: int, override: dict[str, Any] | None, notes: 
         )
     if normalizer.obs_rms.mean.shape != model.observation_space.shape:
         raise UserError(f"--policy {spec!r}: {stats} holds statistics of another observation space")
-    normalizer.training = False
-    normalizer.norm_reward = False
     name = path.name if path.is_dir() else (model_file.parent.name if model_file.name == MODEL else model_file.stem)
     if re.fullmatch(r"seed\d+", name):  # the shipped layout, <env id>/<entrant>/seed<k>/: say which entrant
         entrant = model_file.parent.parent.name

@@ -128,17 +128,23 @@ def checkpoint_stats(model_file: Path) -> Path | None:
     return model_file.with_name(f"{m['prefix']}_vecnormalize_{m['steps']}_steps.pkl")
 
 
-def newest_checkpoint(folder: Path) -> tuple[Path, Path] | None:
-    """(model, statistics) of the run's newest checkpoint that has both files, or None."""
+def checkpoints(folder: Path) -> list[tuple[int, Path, Path]]:
+    """(steps, model, statistics) of the run's checkpoints that have both files, oldest first."""
     found = []
     for f in (folder / CHECKPOINTS).glob("*_steps.zip"):
         m = _CHECKPOINT.fullmatch(f.name)
         stats = checkpoint_stats(f)
         if m is not None and stats is not None and stats.is_file():
             found.append((int(m["steps"]), f, stats))
+    return sorted(found)
+
+
+def newest_checkpoint(folder: Path) -> tuple[Path, Path] | None:
+    """(model, statistics) of the run's newest checkpoint that has both files, or None."""
+    found = checkpoints(folder)
     if not found:
         return None
-    _, model, stats = max(found)
+    _, model, stats = found[-1]
     return model, stats
 
 
