@@ -11,8 +11,9 @@
 2. Self-consistency: the position difference after a day between a step h
    and h/2, for the full model and for each term added alone to J2 + drag.
 3. One density evaluation: the NRLMSIS table kernel and Vallado's layer
-   table, in a compiled loop over random LEO points, and pymsis (NRLMSIS 2.1
-   itself, batched) for reference.
+   table, in a compiled loop over random LEO points (at random times, and
+   at the same times in order, as an integrator asks), and pymsis (NRLMSIS
+   2.1 itself, batched) for reference.
 """
 
 from __future__ import annotations
@@ -131,22 +132,29 @@ def density_costs(rounds: int) -> None:
     r = rng.normal(size=(n, 3))
     r *= (R_EARTH + rng.uniform(200e3, 700e3, n))[:, None] / np.linalg.norm(r, axis=1)[:, None]
     times = rng.uniform(0.0, 86400.0, n)
+    in_order = np.sort(times)  # as an integrator asks: the same two rows for an hour, in cache
     t0 = seconds_since_j2000(EPOCH)
     rows = NRLMSISTable().coefficient_rows(t0 + 3600.0 * np.arange(26))
     _msis_loop(r[:10], times[:10], rows, 3600.0)
     _table_loop(r[:10], VALLADO_TABLE)
-    msis, table = [], []
+    samples: dict[str, list[float]] = {"random": [], "in order": [], "table": []}
     for _ in range(rounds):
-        t = time.perf_counter()
-        _msis_loop(r, times, rows, 3600.0)
-        msis.append((time.perf_counter() - t) / n * 1e9)
+        for key, ts in (("random", times), ("in order", in_order)):
+            t = time.perf_counter()
+            _msis_loop(r, ts, rows, 3600.0)
+            samples[key].append((time.perf_counter() - t) / n * 1e9)
         t = time.perf_counter()
         _table_loop(r, VALLADO_TABLE)
-        table.append((time.perf_counter() - t) / n * 1e9)
-    line = f"| NRLMSIS table kernel | {statistics.median(msis):.0f} ns (min {min(msis):.0f}) |"
+        samples["table"].append((time.perf_counter() - t) / n * 1e9)
+    med = {k: statistics.median(v) for k, v in samples.items()}
     print("\n| density evaluation | per point |\n|---|---|")
-    print(line + " bar: <= 150 ns (the same kernel in every mode: the mode is in the rows)")
-    print(f"| Vallado layer table | {statistics.median(table):.0f} ns |")
+    print(
+        f"| NRLMSIS table kernel, times in order (as in the integrator) | {med['in order']:.0f} ns "
+        f"(min {min(samples['in order']):.0f}) | bar: <= 150 ns (the same kernel in every mode: the mode is in the "
+        "rows)"
+    )
+    print(f"| NRLMSIS table kernel, random times (rows from L2) | {med['random']:.0f} ns |")
+    print(f"| Vallado layer table | {med['table']:.0f} ns |")
     try:
         import pymsis
     except ImportError:

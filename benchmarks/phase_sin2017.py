@@ -47,7 +47,7 @@ def run(date: str, n: int) -> dict[str, float]:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--dates", nargs="+", default=["2014-03-01", "2012-06-01", "2017-03-01"])
+    parser.add_argument("--dates", nargs="+", default=["2014-03-01", "2012-06-01", "2001-11-01"])
     parser.add_argument("--n", type=int, default=105)
     args = parser.parse_args()
     print(f"# Sin et al.'s scenario, {args.n} satellites, phase_lp_mpc\n")

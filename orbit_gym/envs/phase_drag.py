@@ -319,7 +319,8 @@ class PhaseDragEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
             else math.radians(c.inclination_deg)
         )
         self._h = DAY_S / c.substeps_per_day
-        # an NRLMSIS force evaluation costs ~10 of the evaluations run_parallel counts (270 ns against 30 ns)
+        # an NRLMSIS force evaluation costs ~10 of the evaluations run_parallel counts (a density 250-300 ns and
+        # the rest of the step, against 30 ns)
         self._parallel = run_parallel(n, c.substeps_per_day * EVALUATIONS_PER_STEP["dop853"] * 10.0)
         self._floor = c.floor_altitude_km * 1e3
         self._states = np.zeros((n, 6))

@@ -27,7 +27,7 @@ Because the spatial and temporal parts separate, the coefficients of the 44
 spatial functions depend on time alone: `coefficient_rows` contracts them for
 a list of times (indices interpolated from the space-weather history, or
 fixed), folding the Sun's local-time rotation in, and the kernel
-(`msis_density`) evaluates one point with 704 multiply-adds, interpolating
+(`msis_density`) evaluates one point with 2 x 704 multiply-adds, interpolating
 linearly between rows an hour apart. Accuracy against pymsis (NRLMSIS 2.1,
 random points 200-700 km, all latitudes and local times, F10.7 65-300, Ap
 0-400): see `tests/physics/test_nrlmsis.py` and docs/physics.md.
@@ -57,7 +57,7 @@ from numpy.typing import NDArray
 
 from ._validation import finite_array
 from .geodesy import WGS84_A, WGS84_E2, WGS84_F, geodetic_kernel
-from .scratch import stack_pointer
+from .scratch import BLOCK, add_scaled_block, stack_pointer
 from .space_weather import history
 from .time import DAY, gmst_kernel, seconds_since_j2000
 
@@ -71,7 +71,10 @@ N_TEMPORAL_STORM = N_TEMPORAL + 18
 """the storm-time fit's: the same with the geomagnetic functions over the ap history, plus 18 slow-decay ones"""
 N_OUT = 16
 """profile parameters: T_inf [K], T_B [K], (dT/dzeta)_B [K/km], then (A, p, q) of N2-like, O, He, H, then A_aO"""
+if N_OUT != BLOCK:  # `_parameters` updates a row's N_OUT sums as one block
+    raise RuntimeError(f"N_OUT ({N_OUT}) must equal scratch.BLOCK ({BLOCK})")
 N_COEF = N_SPATIAL * N_OUT
+"""coefficients of a row: parameter i of spatial function j at column j * N_OUT + i"""
 
 ZETA_B_HEIGHT = 120e3
 """geodetic height [m] whose geopotential is the profile's base (zeta = 0)"""
@@ -107,19 +110,34 @@ _M_MEAN_BASE = 26.0
 """mean molecular mass [u] near 120 km, for the scale height below the base"""
 _ZETA_HOLD = -30e3
 """geopotential [m] below the base under which the density is held constant"""
+_INV_A, _INV_A2 = 1.0 / WGS84_A, 1.0 / WGS84_A**2
+_RECURRENCE = tuple(
+    tuple(((2 * n - 1) / (n - m), (n + m - 1) / (n - m)) if n > m + 1 else (0.0, 0.0) for n in range(8))
+    for m in range(4)
+)
+"""P_n^m = c1 s P_(n-1)^m - c2 P_(n-2)^m: (c1, c2) by [m][n], so the recurrence multiplies and never divides"""
 
 
 # --- kernels ------------------------------------------------------------------------------------------------
 @njit(cache=True, error_model="numpy", inline="always")
-def geopotential(h: float, s2: float) -> float:
-    """Geopotential height [m] of geodetic height `h` [m] at geodetic latitude with sin^2 = `s2`.
+def geopotential_difference(h: float, h0: float, s2: float) -> float:
+    """Geopotential height [m] of geodetic height `h` [m] above geodetic height `h0` [m], at geodetic latitude
+    with sin^2 = `s2`.
 
-    zeta = (1/g0) int_0^h gamma dh with WGS-84 normal gravity: Somigliana's
+    zeta = (1/g0) int_h0^h gamma dh with WGS-84 normal gravity: Somigliana's
     surface value and the second-order free-air reduction (NIMA TR8350.2,
     Eqs. 4-1 and 4-3), gamma = gamma_0 [1 - 2 (1 + f + m - 2 f s2) h/a + 3 h^2/a^2].
     """
     gamma0 = _GAMMA_E * (1.0 + _K_SOMIGLIANA * s2) / math.sqrt(1.0 - WGS84_E2 * s2)
-    return gamma0 / G0 * (h - (1.0 + WGS84_F + _M_GEO - 2.0 * WGS84_F * s2) * h * h / WGS84_A + h**3 / WGS84_A**2)
+    k = (1.0 + WGS84_F + _M_GEO - 2.0 * WGS84_F * s2) * _INV_A
+    return gamma0 / G0 * ((h - h0) - k * (h * h - h0 * h0) + (h**3 - h0**3) * _INV_A2)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def geopotential(h: float, s2: float) -> float:
+    """Geopotential height [m] of geodetic height `h` [m] at geodetic latitude with sin^2 = `s2`
+    (`geopotential_difference` above the ellipsoid)."""
+    return geopotential_difference(h, 0.0, s2)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -144,7 +162,8 @@ def spatial_into(s: float, c: float, ca: float, sa: float, out: NDArray[np.float
             if n == m + 1:
                 p_prev, p = p, (2 * m + 1) * s * pmm
             elif n > m + 1:
-                p_prev, p = p, ((2 * n - 1) * s * p - (n + m - 1) * p_prev) / (n - m)
+                c1, c2 = _RECURRENCE[m][n]
+                p_prev, p = p, c1 * s * p - c2 * p_prev
             if m == 0:
                 out[j] = p
                 j += 1
@@ -158,19 +177,23 @@ def spatial_into(s: float, c: float, ca: float, sa: float, out: NDArray[np.float
 def _parameters(
     basis: NDArray[np.float64], a: NDArray[np.float64], b: NDArray[np.float64], col0: int, w: float, out: Any
 ) -> None:
-    """out[i] = (1 - w) (S . a_i) + w (S . b_i): the 16 parameters of two rows (parameter-major), lerped in time.
+    """out[i] = (1 - w) (S . a_i) + w (S . b_i): the 16 parameters of two rows, lerped in time.
 
-    Reassociation lets the 44-term dot products vectorise; nothing else here
-    is reordered.
+    The rows hold coefficient j of parameter i at column j * 16 + i, so the 16 sums of a row advance together
+    as one vector update per spatial function (`add_scaled_block`), each sum in order over j.
     """
+    sa: Any = stack_pointer(N_OUT)  # type: ignore[call-arg]
+    sb: Any = stack_pointer(N_OUT)  # type: ignore[call-arg]
+    acc_a = carray(sa, (N_OUT,))  # type: ignore[call-arg]
+    acc_b = carray(sb, (N_OUT,))  # type: ignore[call-arg]
     for i in range(N_OUT):
-        o = col0 + i * N_SPATIAL
-        sa = 0.0
-        sb = 0.0
-        for j in range(N_SPATIAL):
-            sa += basis[j] * a[o + j]
-            sb += basis[j] * b[o + j]
-        out[i] = sa + w * (sb - sa)
+        acc_a[i] = 0.0
+        acc_b[i] = 0.0
+    for j in range(N_SPATIAL):
+        add_scaled_block(sa, basis[j], a, col0 + j * N_OUT)
+        add_scaled_block(sb, basis[j], b, col0 + j * N_OUT)
+    for i in range(N_OUT):
+        out[i] = acc_a[i] + w * (acc_b[i] - acc_a[i])
 
 
 @njit(cache=True)
@@ -214,7 +237,7 @@ def profile_density(h: float, s2: float, p: Any, row: NDArray[np.float64], ao0: 
     t_inf = min(max(p[0], 300.0), 6000.0)
     t_b = min(max(p[1], 100.0), t_inf - 1.0)
     sigma = min(max(p[2] * 1e-3 / (t_inf - t_b), 1e-7), 1e-3)
-    zeta = geopotential(h, s2) - geopotential(ZETA_B_HEIGHT, s2)
+    zeta = geopotential_difference(h, ZETA_B_HEIGHT, s2)
     below = 0.0
     if zeta < 0.0:
         below = max(zeta, _ZETA_HOLD)
@@ -223,7 +246,7 @@ def profile_density(h: float, s2: float, p: Any, row: NDArray[np.float64], ao0: 
     rho = 0.0
     for g in range(4):
         rho += math.exp(min(p[3 + 3 * g] + p[4 + 3 * g] * lg + p[5 + 3 * g] * w, 0.0))
-    u = (h - AO_H0) / AO_DH
+    u = (h - AO_H0) * (1.0 / AO_DH)
     k = min(max(math.floor(u), 0), N_AO - 2)
     f = u - k  # linear in the table, extrapolated beyond its ends
     shape = row[ao0 + k] + f * (row[ao0 + k + 1] - row[ao0 + k])
@@ -233,7 +256,7 @@ def profile_density(h: float, s2: float, p: Any, row: NDArray[np.float64], ao0: 
     return rho
 
 
-@njit(cache=True, error_model="numpy", fastmath={"reassoc", "contract"})
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
 def msis_density(
     x: float, y: float, z: float, t: float, t0: float, dt: float, rows: NDArray[np.float64], col0: int
 ) -> float:
@@ -448,7 +471,7 @@ def row_geo_into(
     out: NDArray[np.float64],
 ) -> None:
     """One coefficient row (ROW_LENGTH,) for `msis_density` at `t` [s since J2000], clamped F10.7 indices and the
-    geomagnetic functions (`temporal_geo_into`), with the fit `w_by_time` ((156 or 174), 704), [q, i * 44 + j]).
+    geomagnetic functions (`temporal_geo_into`), with the fit `w_by_time` ((156 or 174), 704), [q, j * 16 + i]).
 
     Contracts the temporal functions with the fit, then turns the (cos, sin)(m LST) pairs into right
     ascension: LST angle = RA - phi, phi = GMST - UT angle (the mean Sun's right ascension + pi, slow). The
@@ -473,11 +496,10 @@ def row_geo_into(
     for m in range(1, 4):
         cm, sm = math.cos(m * phi), math.sin(m * phi)
         for _n in range(m, 8):
-            for i in range(N_OUT):
-                o = i * N_SPATIAL + j
-                a_c, b_s = out[o], out[o + 1]
+            for o in range(j * N_OUT, (j + 1) * N_OUT):
+                a_c, b_s = out[o], out[o + N_OUT]
                 out[o] = a_c * cm - b_s * sm
-                out[o + 1] = a_c * sm + b_s * cm
+                out[o + N_OUT] = a_c * sm + b_s * cm
             j += 2
     for k in range(N_AO):
         out[N_COEF + k] = ao_shape[k]
@@ -628,9 +650,9 @@ AMPLITUDES = (3, 6, 9, 12, 15)
 @njit(cache=True, error_model="numpy", inline="always")
 def scale_row(row: NDArray[np.float64], log_factor: float) -> None:
     """Multiply the density a coefficient row gives everywhere by exp(`log_factor`): the constant spatial
-    function (P_0^0 = 1, column i * 44) of every log amplitude gains it."""
+    function (P_0^0 = 1, column i) of every log amplitude gains it."""
     for i in AMPLITUDES:
-        row[i * N_SPATIAL] += log_factor
+        row[i] += log_factor
 
 
 @njit(cache=True)
@@ -711,7 +733,7 @@ def _load() -> dict[str, Any]:
         if w.shape != (N_SPATIAL, nq, N_OUT):
             raise RuntimeError(f"{DATA_FILE}: {key} of shape {w.shape}, expected {(N_SPATIAL, nq, N_OUT)}")
         out[key] = w
-        out[key + "_by_time"] = np.ascontiguousarray(w.transpose(1, 2, 0).reshape(nq, N_COEF))  # [q, i * 44 + j]
+        out[key + "_by_time"] = np.ascontiguousarray(w.transpose(1, 0, 2).reshape(nq, N_COEF))  # [q, j * 16 + i]
     if tuple(out["storm_decays"]) != STORM_DECAYS:
         raise RuntimeError(
             f"{DATA_FILE}: storm-time fit made for decays {tuple(out['storm_decays'])}, not {STORM_DECAYS}"
@@ -811,7 +833,7 @@ class NRLMSISTable:
     ) -> NDArray[np.float64]:
         """Rows (n, ROW_LENGTH) for `msis_density` at times `t` [s since J2000]: the coefficients of the spatial
         functions in right ascension (the Sun's local-time rotation folded in; parameter i of function j at
-        column i * 44 + j), then the anomalous-O shape.
+        column j * 16 + i), then the anomalous-O shape.
 
         Indices from `indices` unless given (arrays broadcast to t, clamped to the fitted domain; a given `ap`
         in storm time is a constant history). `before`: the history's indices in force just before each t,
