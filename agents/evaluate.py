@@ -17,7 +17,8 @@ with its own normalisation statistics, frozen (agents/runs.py pairs them:
 vecnormalize.pkl, best_vecnormalize.pkl, the checkpoint's own file), or
 with the file named after `::` (`--policy MODEL.zip::STATS.pkl`). A run whose
 config.yml says `ensemble: K` flies as its snapshot ensemble (agents/ensemble.py:
-members/, each member with its own statistics). An RLlib
+members/, each member with its own statistics), one with `member_seeds` as the
+ensemble of those trainings. An RLlib
 run folder (agents/train_rllib.py's: its checkpoint/) or an RLlib checkpoint
 folder runs its module's deterministic action (needs the rllib extra).
 Load only runs you trust: a model.zip, a VecNormalize .pkl and an RLlib
@@ -160,13 +161,13 @@ def load_policy(spec: str, n_envs: int, override: dict[str, Any] | None, notes: 
         entrant = model_file.parent.parent.name
         name = f"{entrant if entrant in ENTRANTS else algo}-{name}"
     uses = None if config is None else list(config.get("uses") or [])
-    if config is not None and config.get("ensemble") and model_file.name == MODEL:
+    if config is not None and (config.get("ensemble") or config.get("member_seeds")) and model_file.name == MODEL:
         if not (model_file.parent / ensemble.MEMBERS).is_dir():
             notes.append(f"{spec}: no {ensemble.MEMBERS}/ (the run did not finish): its final model alone")
         else:
             predictor = ensemble.load(
                 model_file.parent, algo, lambda: algo_class(algo).load(str(model_file), device="cpu"),
-                model, normalizer, lambda path: frozen_stats(path, venv),
+                model, normalizer, lambda path: frozen_stats(path, venv), config.get("member_seeds"),
             )  # fmt: skip
             return Policy(name, predictor, None, env_kwargs, env_id, wrappers, uses)
     return Policy(name, model, normalizer, env_kwargs, env_id, wrappers, uses)

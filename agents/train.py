@@ -11,7 +11,10 @@ clip range) and can be overridden on the command line. An entry's `wrappers`
 put the policy behind orbit_gym.wrappers; its `demonstrations` start PPO from
 a behaviour clone of a classical law (agents/demonstrations.py); its
 `ensemble: K` makes the run's policy the mean action of its final model and
-the K - 1 checkpoints before it (members/, agents/ensemble.py). On the flock
+the K - 1 checkpoints before it (members/, agents/ensemble.py); its
+`ensemble_seeds: S` makes a shipped run the ensemble of S such runs of other
+seeds (this command trains one; agents/train_pretrained.py trains all S and
+joins them). On the flock
 (PhaseDrag-v0, PPO only) an entry's `multiagent` key trains one policy shared
 by every satellite on the PettingZoo env (agents/flock.py); its `wrappers`
 act on the centralised env (a residual on phase_pd). The run folder holds
@@ -220,6 +223,9 @@ def plan(args: Any) -> tuple[dict[str, Any], Path | None, Path | None, list[str]
         size = ensemble.check(hp.pop("ensemble", None), algo)
         if size is not None:
             config["ensemble"] = size
+        seeds = ensemble.check(hp.pop("ensemble_seeds", None), algo, "ensemble_seeds")
+        if seeds is not None:  # this run is one member; train_pretrained.py trains the others and joins them
+            config["ensemble_seeds"] = seeds
         config["uses"] = policy_uses(algo, config["wrappers"]) + (["demonstrations"] if demos else [])
         config["hyperparams"] = hp
         config["run"] = {}
@@ -235,7 +241,7 @@ def flock_entry(config: dict[str, Any], hp: dict[str, Any], env_kwargs: dict[str
     flock.check_kwargs(env_kwargs)
     if config["algo"] != "ppo":
         raise UserError(f"--algo: PhaseDrag-v0's entrants are PPO (got {config['algo']})")
-    for key in ("env_wrapper", "demonstrations", "ensemble"):
+    for key in ("env_wrapper", "demonstrations", "ensemble", "ensemble_seeds"):
         if hp.get(key):
             raise UserError(f"--hyperparams: PhaseDrag-v0 takes no {key}")
         hp.pop(key, None)
@@ -470,6 +476,10 @@ def main(argv: list[str] | None = None) -> int:
             return 1
         print(f"ensemble: the final model and the checkpoints at {', '.join(f'{n:,}' for n in steps)} steps "
               f"({out / ensemble.MEMBERS})")  # fmt: skip
+    if config.get("ensemble_seeds") and status == 0:
+        others = ensemble.member_seeds(int(config["seed"]), int(config["ensemble_seeds"]))[1:]
+        print(f"ensemble_seeds: this run is one of {config['ensemble_seeds']} members; the shipped run flies it with "
+              f"seeds {', '.join(map(str, others))} (agents/train_pretrained.py trains and joins them)")  # fmt: skip
     print(f"threads: torch {torch.get_num_threads()}, numba {numba_layer()} (the package's choice holds)")
     curve = learning_curve(out)
     if curve is not None:

@@ -8,7 +8,9 @@ env behind orbit_gym.wrappers). Each run is `agents/train.py --algo A --hyperpar
 logs); when it finishes, what a policy needs and what reproduces it (config.yml, model.zip,
 vecnormalize.pkl, evaluations.npz, learning_curve.png, command.txt, train.log, and a snapshot ensemble's
 members/) is copied to
-agents/pretrained/ID/E/seedS/, replacing an earlier copy. A task an entrant's file has no entry for is
+agents/pretrained/ID/E/seedS/, replacing an earlier copy. An entry with `ensemble_seeds: K` trains K runs
+for shipped seed S (seeds S, S + 100, ...: agents/ensemble.py), one after another, and ships the first with
+the others joined as members. A task an entrant's file has no entry for is
 skipped, and so is a pair in runs.NOT_SHIPPED (RecurrentPPO and SAC on the -v1 tasks) unless --env and
 --entrant both name it. `--jobs` runs that many trainings at once (each uses one core: the default 2 fills
 this machine). Runs already complete in --runs are not
@@ -28,9 +30,10 @@ from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from typing import Any
 
+import ensemble
 import yaml
 from ensemble import MEMBERS
-from runs import CONFIG, ENTRANTS, MODEL, NOT_SHIPPED, STATS, Parser, positive
+from runs import CONFIG, ENTRANTS, MODEL, NOT_SHIPPED, STATS, Parser, UserError, positive
 
 from orbit_gym import ENV_IDS, FLOCK_IDS
 
@@ -59,18 +62,20 @@ _CLONED = re.compile(r"demonstrations: cloned in (?P<wall>\d+) s in all")
 
 def report(shipped: Path) -> str:
     """Markdown: per (task, algorithm) the budget, wall time (with any demonstrations) and training fps of each
-    shipped seed (from train.log)."""
+    shipped seed (from train.log; a seed ensemble's run counts every member's, members/train_seed<s>.log)."""
     lines = ["| task | entrant | steps | wall time per seed [min] | fps per seed |", "|---|---|---|---|---|"]
     for env_id in ENV_IDS + FLOCK_IDS:
         for algo in ENTRANTS:
             found = []
             for log in sorted((shipped / env_id / algo).glob("seed*/train.log")):
-                text = log.read_text()
-                m = _SUMMARY.search(text)
-                cloned = _CLONED.search(text)  # the demonstrations come before the training's own clock
-                if m:
-                    wall = int(m["wall"]) + (int(cloned["wall"]) if cloned else 0)
-                    found.append((int(m["steps"].replace(",", "")), wall, int(m["fps"].replace(",", ""))))
+                texts = [f.read_text() for f in (log, *sorted((log.parent / MEMBERS).glob("train_seed*.log")))]
+                runs = [m for m in map(_SUMMARY.search, texts) if m]
+                if runs and len(runs) == len(texts):
+                    cloned = sum(int(c["wall"]) for c in map(_CLONED.search, texts) if c)  # before the clock
+                    steps = sum(int(m["steps"].replace(",", "")) for m in runs)
+                    trained = sum(int(m["wall"]) for m in runs)
+                    fps = sum(int(m["wall"]) * int(m["fps"].replace(",", "")) for m in runs) // max(trained, 1)
+                    found.append((steps, trained + cloned, fps))
             if found:
                 walls = ", ".join(f"{w / 60:.1f}" for _, w, _ in found)
                 fps = ", ".join(f"{f:,}" for _, _, f in found)
@@ -78,16 +83,20 @@ def report(shipped: Path) -> str:
     return "\n".join(lines)
 
 
+def entry(entrant: str, env_id: str) -> dict[str, Any]:
+    """The entrant's hyperparameter entry for the task ({} when it has none)."""
+    return (yaml.safe_load((HERE / "hyperparams" / ENTRANTS[entrant][1]).read_text()) or {}).get(env_id) or {}
+
+
 def has_entry(entrant: str, env_id: str) -> bool:
     """Whether the entrant's hyperparameter file has an entry for the task."""
-    return env_id in (yaml.safe_load((HERE / "hyperparams" / ENTRANTS[entrant][1]).read_text()) or {})
+    return bool(entry(entrant, env_id))
 
 
-def train_one(env_id: str, algo: str, seed: int, runs: Path, shipped: Path) -> str:
-    """Train one run of entrant `algo` (unless complete) and ship its slim copy; a line saying what happened."""
+def train_run(env_id: str, algo: str, seed: int, runs: Path) -> Path | str:
+    """Train one run of entrant `algo` with `seed` (unless complete): its folder, or a line saying it failed."""
     out = runs / env_id / algo / f"seed{seed}"
     what, file = ENTRANTS[algo]
-    started = time.time()
     if not (out / MODEL).is_file():
         if out.exists():
             shutil.rmtree(out)  # an interrupted run: start it afresh, so the run is the default command's
@@ -101,6 +110,20 @@ def train_one(env_id: str, algo: str, seed: int, runs: Path, shipped: Path) -> s
         shutil.move(out.parent / f"seed{seed}.log", out / "train.log")
         if done.returncode != 0:
             return f"{env_id} {algo} seed {seed}: FAILED (exit {done.returncode}), see {out / 'train.log'}"
+    return out
+
+
+def train_one(env_id: str, algo: str, seed: int, runs: Path, shipped: Path) -> str:
+    """Train one shipped run of entrant `algo` (each member of its seed ensemble, one after another, unless
+    complete) and ship its slim copy; a line saying what happened."""
+    started = time.time()
+    members = []
+    for member in ensemble.member_seeds(seed, entry(algo, env_id).get("ensemble_seeds") or 1):
+        done = train_run(env_id, algo, member, runs)
+        if isinstance(done, str):
+            return done
+        members.append(done)
+    out = members[0]
     target = shipped / env_id / algo / f"seed{seed}"
     staging = target.with_name(target.name + ".new")
     shutil.rmtree(staging, ignore_errors=True)
@@ -110,6 +133,12 @@ def train_one(env_id: str, algo: str, seed: int, runs: Path, shipped: Path) -> s
             shutil.copy2(out / name, staging / name)
     if (out / MEMBERS).is_dir():  # a snapshot ensemble's other members (agents/ensemble.py)
         shutil.copytree(out / MEMBERS, staging / MEMBERS)
+    if len(members) > 1:  # the other trainings of its seed ensemble join as members
+        try:
+            ensemble.add_seeds(staging, members[1:], ENTRANTS[algo][0])
+        except UserError as exc:
+            shutil.rmtree(staging)
+            return f"{env_id} {algo} seed {seed}: FAILED ({exc})"
     shutil.rmtree(target, ignore_errors=True)
     staging.rename(target)
     return f"{env_id} {algo} seed {seed}: shipped to {target} ({time.time() - started:.0f} s)"

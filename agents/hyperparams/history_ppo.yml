@@ -79,5 +79,12 @@ OrbitKeepRealistic-v1: &realistic_v1
     net_arch:
       pi: [128, 128]
       vf: [128, 128]
+# SlotKeep-v1's shipped run is also a seed ensemble (agents/ensemble.py): three trainings (seeds k, k + 100,
+# k + 200), each its snapshot ensemble, their 15 members flying as one. Screened on the three runs shipped
+# before, each alone against the three as one: 714.6 (mean) vs 774.6 on the 20 tuning episodes, 629.9 vs 667.4
+# on 32 training-side episodes (seeds 10000-10031; slot_deadband 657.5, 524.3). On OrbitKeepRealistic-v1 the
+# same screen gave 828.0 vs 864.4 and 776.4 vs 774.3 (deadband 879.0, 806.9): no gain on the training side,
+# and three times the training, so that entry keeps one run.
 SlotKeep-v1:
   <<: *realistic_v1
+  ensemble_seeds: 3

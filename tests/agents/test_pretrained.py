@@ -26,7 +26,8 @@ FLOCKS = 2  # the first two of the published held-out flocks (~8 s each)
 
 def test_every_task_and_entrant_ships_three_training_seeds_that_say_what_they_use() -> None:
     import yaml
-    from train_pretrained import has_entry
+    from ensemble import member_seeds
+    from train_pretrained import entry, has_entry
 
     for env_id in ENV_IDS + FLOCK_IDS:
         for entrant in ENTRANTS:
@@ -44,7 +45,10 @@ def test_every_task_and_entrant_ships_three_training_seeds_that_say_what_they_us
                 assert set(config["uses"]) <= {"history", "recurrent", "filter", "planner", "demonstrations"}
                 assert ("recurrent" in config["uses"]) == (config["algo"] == "recurrent_ppo"), (env_id, entrant)
                 members = PRETRAINED / env_id / entrant / seed / "members"  # a snapshot ensemble's other members
-                size = (config.get("ensemble") or 1) - 1
+                trainings = entry(entrant, env_id).get("ensemble_seeds") or 1  # a seed ensemble's, too
+                if trainings > 1:
+                    assert config["member_seeds"] == member_seeds(int(seed[4:]), trainings), (env_id, entrant, seed)
+                size = (config.get("ensemble") or 1) * trainings - 1
                 assert len(list(members.glob("*_steps.pt"))) == len(list(members.glob("*_steps.pkl"))) == size
 
 

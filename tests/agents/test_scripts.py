@@ -260,10 +260,67 @@ def test_a_snapshot_ensemble_flies_the_mean_action_of_its_members(tmp_path: Path
     assert "no members/ (the run did not finish)" in notes[-1]
 
 
+@pytest.mark.slow
+def test_a_seed_ensemble_flies_the_mean_action_of_its_trainings(tmp_path: Path) -> None:
+    import yaml
+
+    sys.path.insert(0, str(ROOT / "agents"))
+    import ensemble
+    from evaluate import load_policy
+    from runs import UserError
+
+    entry = {"n_envs": 4, "n_steps": 256, "batch_size": 256, "n_timesteps": 4096, "normalize": True, "gamma": 0.99,
+             "ensemble": 2, "ensemble_seeds": 2}  # fmt: skip
+    hyperparams = tmp_path / "ensemble.yml"
+    hyperparams.write_text(yaml.safe_dump({"OrbitKeep-v0": entry}))
+    runs = [tmp_path / "seed0", tmp_path / "seed100"]
+    for seed, out in zip(ensemble.member_seeds(0, 2), runs, strict=True):
+        done = _run([*TRAIN, "--hyperparams", str(hyperparams), "--out", str(out), "--seed", str(seed),
+                     "--checkpoint-freq", "1024", "--eval-freq", "2048", "--eval-episodes", "2",
+                     "--no-progress-bar"])  # fmt: skip
+        assert done.returncode == 0, done.stderr
+        (out / "train.log").write_text(done.stdout)  # as train_pretrained.py keeps it
+    assert "this run is one of 2 members; the shipped run flies it with seeds 200" in done.stdout, done.stdout
+    assert yaml.safe_load((runs[0] / "config.yml").read_text())["ensemble_seeds"] == 2
+    notes: list[str] = []
+    alone = [load_policy(str(r), 5, None, notes) for r in runs]  # each a snapshot ensemble of 2
+    shipped = tmp_path / "shipped"
+    shutil.copytree(runs[0], shipped)
+    other = tmp_path / "other"  # another recipe: refused, nothing changed
+    shutil.copytree(runs[1], other)
+    config = yaml.safe_load((other / "config.yml").read_text())
+    config["hyperparams"]["gamma"] = 0.9
+    (other / "config.yml").write_text(yaml.safe_dump(config))
+    with pytest.raises(UserError, match="another recipe"):
+        ensemble.add_seeds(shipped, [runs[1], other], "ppo")
+    before = ["ppo_3072_steps.pt", "ppo_vecnormalize_3072_steps.pkl"]
+    assert sorted(f.name for f in (shipped / "members").iterdir()) == before
+    assert ensemble.add_seeds(shipped, [runs[1]], "ppo") == [100]
+    assert sorted(f.name for f in (shipped / "members").iterdir()) == [
+        "command_seed100.txt", "ppo_3072_steps.pt", "ppo_seed100_3072_steps.pt", "ppo_seed100_4096_steps.pt",
+        "ppo_vecnormalize_3072_steps.pkl", "ppo_vecnormalize_seed100_3072_steps.pkl",
+        "ppo_vecnormalize_seed100_4096_steps.pkl", "train_seed100.log",
+    ]  # fmt: skip
+    assert yaml.safe_load((shipped / "config.yml").read_text())["member_seeds"] == [0, 100]
+    policy = load_policy(str(shipped), 5, None, notes)
+    assert isinstance(policy.predictor, ensemble.Ensemble) and len(policy.predictor.members) == 4
+    obs = np.random.default_rng(1).uniform(-1, 1, (5, 10)).astype(np.float32)
+    for p in (policy, *alone):
+        p.begin(5)
+    expected = np.mean([p.act(obs) for p in alone], axis=0)  # every member weighs the same
+    assert np.allclose(policy.act(obs), expected, atol=1e-6)
+    assert not np.allclose(alone[0].act(obs), alone[1].act(obs))
+    (shipped / "members" / "ppo_seed100_4096_steps.pt").unlink()
+    (shipped / "members" / "ppo_seed100_3072_steps.pt").unlink()
+    with pytest.raises(UserError, match=r"lists member seeds \[100\] that"):
+        load_policy(str(shipped), 5, None, notes)
+
+
 @pytest.mark.parametrize(
     ("change", "message"),
     [({"ensemble": 1}, "ensemble must be an integer in [2, 10]"), ({"ensemble": 4, "n_timesteps": 2048},
-     "ensemble 4 needs 3 checkpoints before the final model")],
+     "ensemble 4 needs 3 checkpoints before the final model"), ({"ensemble_seeds": 11},
+     "ensemble_seeds must be an integer in [2, 10]")],
 )  # fmt: skip
 def test_a_bad_ensemble_exits_2_and_writes_nothing(tmp_path: Path, change: dict[str, object], message: str) -> None:
     import yaml

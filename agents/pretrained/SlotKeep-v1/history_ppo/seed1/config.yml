@@ -9,6 +9,7 @@ wrappers:
   levels:
   - 0.5
 ensemble: 5
+ensemble_seeds: 3
 uses:
 - history
 hyperparams:
@@ -39,3 +40,7 @@ run:
   eval_freq: 100000
   checkpoint_freq: 200000
   eval_episodes: 8
+member_seeds:
+- 1
+- 101
+- 201
