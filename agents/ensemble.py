@@ -35,6 +35,8 @@ ENSEMBLE_MAX = 10
 SEED_STRIDE = 100
 """member j of run seed k trains with seed k + 100 j: sub-env i of a run is seeded seed + i (SB3's
 convention), so members 100 apart share no sub-env's stream while n_envs <= 100"""
+_MEMBER = re.compile(r"(?P<stats>vecnormalize_)?(?:seed(?P<seed>\d+)_)?(?P<steps>\d+)_steps\.(?P<ext>pt|pkl)")
+"""a member file's name after `<algo>_`: its statistics or its actor, its training seed (another member's)"""
 _CRITIC = ("value_net.", "mlp_extractor.value_net.", "vf_features_extractor.", "critic", "qf")
 """state-dict keys a member does not keep: it only acts"""
 
@@ -132,10 +134,6 @@ def add_seeds(folder: Path, runs: list[Path], prefix: str) -> list[int]:
     return added
 
 
-_MEMBER = re.compile(r"(?P<stats>vecnormalize_)?(?:seed(?P<seed>\d+)_)?(?P<steps>\d+)_steps\.(?P<ext>pt|pkl)")
-"""a member file's name after `<algo>_`: its statistics or its actor, its training seed (another member's)"""
-
-
 def _final_steps(run: Path) -> int:
     """The timesteps of a run's final model (its saved `num_timesteps`)."""
     from stable_baselines3.common.save_util import load_from_zip_file
@@ -168,16 +166,16 @@ def load(
     import torch
 
     members = []
-    found = []
+    found = []  # (training seed, -1 for the run's own; steps; actor file; its statistics)
     for f in (run / MEMBERS).glob(f"{prefix}_*_steps.pt"):
         m = _MEMBER.fullmatch(f.name[len(prefix) + 1 :])
         if m is not None and m["stats"] is None:
-            seed = "" if m["seed"] is None else f"seed{m['seed']}_"
-            found.append((-1 if m["seed"] is None else int(m["seed"]), int(m["steps"]), seed, f))
-    missing = sorted(set((seeds or [])[1:]) - {f[0] for f in found})
-    if missing:
-        raise UserError(f"--policy {run}: its config.yml lists member seeds {missing} that {run / MEMBERS} lacks")
-    for _, steps, seed, weights in sorted(found):  # the run's own snapshots, then each other seed's
+            stats = f.with_name(f"{prefix}_vecnormalize_{f.name[len(prefix) + 1 : -len('.pt')]}.pkl")
+            found.append((-1 if m["seed"] is None else int(m["seed"]), int(m["steps"]), f, stats))
+    absent = sorted(set((seeds or [])[1:]) - {f[0] for f in found})
+    if absent:
+        raise UserError(f"--policy {run}: its config.yml lists member seeds {absent} that {run / MEMBERS} lacks")
+    for _, _, weights, stats in sorted(found):  # the run's own snapshots, then each other seed's
         model = load_model()
         try:
             missing, unexpected = model.policy.load_state_dict(torch.load(weights, weights_only=True), strict=False)
@@ -185,7 +183,6 @@ def load(
             raise UserError(f"--policy {run}: cannot load ensemble member {weights}: {exc}") from None
         if unexpected or any(not k.startswith(_CRITIC) for k in missing):
             raise UserError(f"--policy {run}: {weights} is not an actor of this model ({unexpected or missing})")
-        stats = run / MEMBERS / f"{prefix}_vecnormalize_{seed}{steps}_steps.pkl"
         if not stats.is_file():
             raise UserError(f"--policy {run}: ensemble member {weights} has no statistics ({stats} not found)")
         try:
