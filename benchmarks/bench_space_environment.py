@@ -110,7 +110,9 @@ def main() -> None:
     row_costs(rounds)
 
 
-@njit(cache=True)
+# Not cached: numba checks only this file's timestamp, so a cached loop would keep the package's kernels it
+# compiled in (the density's) after they change; the package's own cache is checked against its sources.
+@njit
 def _msis_loop(r: np.ndarray, times: np.ndarray, rows: np.ndarray, dt: float) -> float:
     total = 0.0
     for i in range(r.shape[0]):
@@ -118,7 +120,7 @@ def _msis_loop(r: np.ndarray, times: np.ndarray, rows: np.ndarray, dt: float) ->
     return total
 
 
-@njit(cache=True)
+@njit
 def _table_loop(r: np.ndarray, table: np.ndarray) -> float:
     total = 0.0
     for i in range(r.shape[0]):

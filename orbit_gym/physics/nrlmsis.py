@@ -57,7 +57,7 @@ from numpy.typing import NDArray
 
 from ._validation import finite_array
 from .geodesy import WGS84_A, WGS84_E2, WGS84_F, geodetic_kernel
-from .scratch import BLOCK, add_scaled_block, stack_pointer
+from .scratch import BLOCK, EXP_LANES, add_scaled_block, exp_block, stack_pointer
 from .space_weather import history
 from .time import DAY, gmst_kernel, seconds_since_j2000
 
@@ -71,8 +71,8 @@ N_TEMPORAL_STORM = N_TEMPORAL + 18
 """the storm-time fit's: the same with the geomagnetic functions over the ap history, plus 18 slow-decay ones"""
 N_OUT = 16
 """profile parameters: T_inf [K], T_B [K], (dT/dzeta)_B [K/km], then (A, p, q) of N2-like, O, He, H, then A_aO"""
-if N_OUT != BLOCK:  # `_parameters` updates a row's N_OUT sums as one block
-    raise RuntimeError(f"N_OUT ({N_OUT}) must equal scratch.BLOCK ({BLOCK})")
+if N_OUT != BLOCK or N_SPATIAL % 4:  # `_parameters` updates a row's N_OUT sums as one block, in four chains
+    raise RuntimeError(f"N_OUT ({N_OUT}) must equal scratch.BLOCK ({BLOCK}), N_SPATIAL ({N_SPATIAL}) divide by 4")
 N_COEF = N_SPATIAL * N_OUT
 """coefficients of a row: parameter i of spatial function j at column j * N_OUT + i"""
 
@@ -180,20 +180,36 @@ def _parameters(
     """out[i] = (1 - w) (S . a_i) + w (S . b_i): the 16 parameters of two rows, lerped in time.
 
     The rows hold coefficient j of parameter i at column j * 16 + i, so the 16 sums of a row advance together
-    as one vector update per spatial function (`add_scaled_block`), each sum in order over j.
+    as one vector update per spatial function (`add_scaled_block`). Each sum runs as four partial sums (j = 0,
+    1, 2, 3 mod 4), added as (s0 + s1) + (s2 + s3): four independent chains of multiply-adds instead of one
+    44 long, in a fixed order, so the bits do not depend on the vector width.
     """
-    sa: Any = stack_pointer(N_OUT)  # type: ignore[call-arg]
-    sb: Any = stack_pointer(N_OUT)  # type: ignore[call-arg]
-    acc_a = carray(sa, (N_OUT,))  # type: ignore[call-arg]
-    acc_b = carray(sb, (N_OUT,))  # type: ignore[call-arg]
+    a0: Any = stack_pointer(N_OUT)  # type: ignore[call-arg]
+    a1: Any = stack_pointer(N_OUT)  # type: ignore[call-arg]
+    a2: Any = stack_pointer(N_OUT)  # type: ignore[call-arg]
+    a3: Any = stack_pointer(N_OUT)  # type: ignore[call-arg]
+    b0: Any = stack_pointer(N_OUT)  # type: ignore[call-arg]
+    b1: Any = stack_pointer(N_OUT)  # type: ignore[call-arg]
+    b2: Any = stack_pointer(N_OUT)  # type: ignore[call-arg]
+    b3: Any = stack_pointer(N_OUT)  # type: ignore[call-arg]
+    va0, va1, va2, va3 = carray(a0, (N_OUT,)), carray(a1, (N_OUT,)), carray(a2, (N_OUT,)), carray(a3, (N_OUT,))  # type: ignore[call-arg]
+    vb0, vb1, vb2, vb3 = carray(b0, (N_OUT,)), carray(b1, (N_OUT,)), carray(b2, (N_OUT,)), carray(b3, (N_OUT,))  # type: ignore[call-arg]
     for i in range(N_OUT):
-        acc_a[i] = 0.0
-        acc_b[i] = 0.0
-    for j in range(N_SPATIAL):
-        add_scaled_block(sa, basis[j], a, col0 + j * N_OUT)
-        add_scaled_block(sb, basis[j], b, col0 + j * N_OUT)
+        va0[i] = va1[i] = va2[i] = va3[i] = vb0[i] = vb1[i] = vb2[i] = vb3[i] = 0.0
+    for j in range(0, N_SPATIAL, 4):
+        c = col0 + j * N_OUT
+        add_scaled_block(a0, basis[j], a, c)
+        add_scaled_block(b0, basis[j], b, c)
+        add_scaled_block(a1, basis[j + 1], a, c + N_OUT)
+        add_scaled_block(b1, basis[j + 1], b, c + N_OUT)
+        add_scaled_block(a2, basis[j + 2], a, c + 2 * N_OUT)
+        add_scaled_block(b2, basis[j + 2], b, c + 2 * N_OUT)
+        add_scaled_block(a3, basis[j + 3], a, c + 3 * N_OUT)
+        add_scaled_block(b3, basis[j + 3], b, c + 3 * N_OUT)
     for i in range(N_OUT):
-        out[i] = acc_a[i] + w * (acc_b[i] - acc_a[i])
+        sa = (va0[i] + va1[i]) + (va2[i] + va3[i])
+        sb = (vb0[i] + vb1[i]) + (vb2[i] + vb3[i])
+        out[i] = sa + w * (sb - sa)
 
 
 @njit(cache=True)
@@ -243,17 +259,20 @@ def profile_density(h: float, s2: float, p: Any, row: NDArray[np.float64], ao0: 
         below = max(zeta, _ZETA_HOLD)
         zeta = 0.0
     lg, w = bates_terms(zeta, t_inf, t_b, sigma)
-    rho = 0.0
+    # the species' log densities, anomalous O's and the log factor below the base, exponentiated as one vector
+    e: Any = stack_pointer(EXP_LANES)  # type: ignore[call-arg]
+    x = carray(e, (EXP_LANES,))  # type: ignore[call-arg]
     for g in range(4):
-        rho += math.exp(min(p[3 + 3 * g] + p[4 + 3 * g] * lg + p[5 + 3 * g] * w, 0.0))
+        x[g] = min(p[3 + 3 * g] + p[4 + 3 * g] * lg + p[5 + 3 * g] * w, 0.0)
     u = (h - AO_H0) * (1.0 / AO_DH)
     k = min(max(math.floor(u), 0), N_AO - 2)
     f = u - k  # linear in the table, extrapolated beyond its ends
     shape = row[ao0 + k] + f * (row[ao0 + k + 1] - row[ao0 + k])
-    rho += math.exp(min(p[15] + shape, 0.0))
-    if below < 0.0:
-        rho *= math.exp(-below * (_M_MEAN_BASE * AMU * G0) / (K_B * t_b))
-    return rho
+    x[4] = min(p[15] + shape, 0.0)
+    x[5] = -below * (_M_MEAN_BASE * AMU * G0) / (K_B * t_b)  # 0 above the base: a factor of exactly 1
+    x[6] = x[7] = 0.0
+    exp_block(e)
+    return ((((x[0] + x[1]) + x[2]) + x[3]) + x[4]) * x[5]
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract"})
