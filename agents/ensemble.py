@@ -58,12 +58,14 @@ def member_seeds(seed: int, size: int) -> list[int]:
     return [seed + SEED_STRIDE * j for j in range(size)]
 
 
-def _actor(model_file: Path) -> dict[str, Any]:
-    """The actor's tensors of a saved SB3 model (the critic is left out: a member only acts)."""
+def _actor(model_file: Path) -> tuple[dict[str, Any], int]:
+    """The actor's tensors of a saved SB3 model (the critic is left out: a member only acts) and the timesteps
+    it was saved at (its `num_timesteps`)."""
     from stable_baselines3.common.save_util import load_from_zip_file
 
-    _, params, _ = load_from_zip_file(model_file, device="cpu", print_system_info=False)
-    return {k: v for k, v in params["policy"].items() if not k.startswith(_CRITIC)}
+    data, params, _ = load_from_zip_file(model_file, device="cpu", print_system_info=False)
+    actor = {k: v for k, v in params["policy"].items() if not k.startswith(_CRITIC)}
+    return actor, int(data["num_timesteps"])
 
 
 def write_members(run: Path, prefix: str, size: int, final_steps: int, rollout: int) -> list[int]:
@@ -79,7 +81,7 @@ def write_members(run: Path, prefix: str, size: int, final_steps: int, rollout: 
     shutil.rmtree(staging, ignore_errors=True)
     staging.mkdir()
     for steps, f, stats in chosen:
-        torch.save(_actor(f), staging / f"{prefix}_{steps}_steps.pt")
+        torch.save(_actor(f)[0], staging / f"{prefix}_{steps}_steps.pt")
         shutil.copy2(stats, staging / stats.name)
     shutil.rmtree(run / MEMBERS, ignore_errors=True)
     staging.rename(run / MEMBERS)
@@ -116,8 +118,8 @@ def add_seeds(folder: Path, runs: list[Path], prefix: str) -> list[int]:
     else:
         staging.mkdir()
     for run, seed in zip(runs, added, strict=True):
-        steps = _final_steps(run)
-        torch.save(_actor(run / MODEL), staging / f"{prefix}_seed{seed}_{steps}_steps.pt")
+        actor, steps = _actor(run / MODEL)
+        torch.save(actor, staging / f"{prefix}_seed{seed}_{steps}_steps.pt")
         shutil.copy2(run / STATS, staging / f"{prefix}_vecnormalize_seed{seed}_{steps}_steps.pkl")
         for f in sorted((run / MEMBERS).glob(f"{prefix}_*_steps.*")) if (run / MEMBERS).is_dir() else []:
             m = _MEMBER.fullmatch(f.name[len(prefix) + 1 :])
@@ -132,14 +134,6 @@ def add_seeds(folder: Path, runs: list[Path], prefix: str) -> list[int]:
     own["member_seeds"] = [int(own["seed"]), *added]
     (folder / CONFIG).write_text(yaml.safe_dump(own, sort_keys=False))
     return added
-
-
-def _final_steps(run: Path) -> int:
-    """The timesteps of a run's final model (its saved `num_timesteps`)."""
-    from stable_baselines3.common.save_util import load_from_zip_file
-
-    data, _, _ = load_from_zip_file(run / MODEL, device="cpu", load_data=True, print_system_info=False)
-    return int(data["num_timesteps"])
 
 
 class Ensemble:
